@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+project(latent VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(LATENT_WERROR "Treat warnings as errors" OFF)
+option(LATENT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(LATENT_BUILD_TESTS "Build the unit tests" ON)
+option(LATENT_BUILD_BENCH "Build the benchmarks" OFF)
+option(LATENT_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(LATENT_BUILD_EXAMPLES "Build the examples" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(LatentWarnings)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Boost REQUIRED)
+
+# One static library per module, so that the dependency direction of ARCHITECTURE.md is enforced by
+# the linker (a module can only use what it links), plus the umbrella target latent::latent.
+function(latent_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
+  add_library(latent_${name} STATIC ${srcs})
+  add_library(latent::${name} ALIAS latent_${name})
+  target_include_directories(latent_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(latent_${name} PUBLIC ${ARG_DEPS})
+  latent_set_warnings(latent_${name})
+endfunction()
+
+latent_module(core DEPS Eigen3::Eigen Boost::boost OpenMP::OpenMP_CXX)
+latent_module(io DEPS latent::core nlohmann_json::nlohmann_json yaml-cpp ZLIB::ZLIB)
+latent_module(process DEPS latent::core)
+latent_module(variance DEPS latent::core)
+latent_module(gmwm DEPS latent::process latent::variance Ceres::ceres)
+latent_module(statespace DEPS latent::process)
+
+add_library(latent INTERFACE)
+add_library(latent::latent ALIAS latent)
+target_link_libraries(latent INTERFACE latent::core latent::io latent::process latent::variance
+  latent::gmwm latent::statespace)
+
+add_subdirectory(apps/latent)
+
+if(LATENT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(LATENT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(LATENT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+if(LATENT_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,5 @@
+file(GLOB cli_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(latent_cli ${cli_srcs})
+set_target_properties(latent_cli PROPERTIES OUTPUT_NAME latent RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(latent_cli PRIVATE latent::latent CLI11::CLI11 fmt::fmt)
+latent_set_warnings(latent_cli)
