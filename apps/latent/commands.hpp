@@ -1,0 +1,11 @@
+#pragma once
+// Subcommand registration: one file per subcommand (ARCHITECTURE.md "The CLI is a thin adapter").
+// Each register_* adds its subcommand to `app` with a callback that runs it.
+#include <CLI/CLI.hpp>
+
+void register_info_command(CLI::App& app);
+void register_allan_command(CLI::App& app);
+void register_wv_command(CLI::App& app);
+void register_simulate_command(CLI::App& app);
+void register_fit_command(CLI::App& app);
+void register_kf_command(CLI::App& app);

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The project's test command (README "Run the tests"; .ci/run calls exactly this).
+#  1. formatting check (clang-format, fails on any diff)
+#  2. libFuzzer targets (clang), each run for a bounded time
+#  3. ASan + UBSan build, test suite without the `slow` (Monte Carlo) label
+#  4. Release build with -Werror, whole test suite (tests labelled `reference` skip without ../shared/data)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+FUZZ_SECONDS=${LATENT_FUZZ_SECONDS:-45}
+
+echo "== 1/4 clang-format check"
+mapfile -t sources < <(git ls-files '*.cpp' '*.hpp')
+if [ ${#sources[@]} -gt 0 ]; then
+  clang-format --dry-run -Werror "${sources[@]}"
+fi
+echo "formatting ok (${#sources[@]} files)"
+
+echo "== 2/4 fuzz targets (${FUZZ_SECONDS} s each)"
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz --target fuzzers
+for target in build/fuzz/fuzz/*_fuzz; do
+  [ -x "$target" ] || continue
+  corpus=$(mktemp -d)
+  name=$(basename "$target")
+  if [ -d "fuzz/corpus/${name%_fuzz}" ]; then cp -r "fuzz/corpus/${name%_fuzz}/." "$corpus/"; fi
+  echo "fuzzing $name"
+  "$target" -max_total_time="$FUZZ_SECONDS" -print_final_stats=0 "$corpus" 2>&1 | tail -n 2
+  rm -rf "$corpus"
+done
+
+echo "== 3/4 ASan+UBSan build and tests"
+cmake --preset asan >/dev/null
+cmake --build --preset asan
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan
+
+echo "== 4/4 Release build and tests (last, so that its summary closes the log)"
+cmake --preset release >/dev/null
+cmake --build --preset release
+ctest --preset release
