@@ -1,0 +1,29 @@
+#pragma once
+// Rauch–Tung–Striebel fixed-interval smoother (MATHS 5.3) over a stored FilterResult, with the
+// lag-one covariances Cov(x_{k+1}, x_k | Z) that the EM E-step needs (MATHS 5.4).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "latent/core/status.hpp"
+#include "latent/statespace/kalman_filter.hpp"
+
+namespace latent::statespace {
+
+struct SmootherResult {
+  Status status = Status::ok;
+  std::string message;
+  std::vector<Eigen::VectorXd> x;  // x^s_k = E[x_k | Z], k = 0..T−1
+  std::vector<Eigen::MatrixXd> P;  // P^s_k
+  std::vector<Eigen::MatrixXd>
+      P_lag;  // P^s_{k+1,k} = Cov(x_{k+1}, x_k | Z) = P^s_{k+1} C_kᵀ, k < T−1
+};
+
+// C_k = P⁺_k Φ_kᵀ (P⁻_{k+1})⁻¹ by a solve with P⁻_{k+1} (LDLT; a pseudo-inverse where P⁻_{k+1} is
+// singular, e.g. a state with neither prior nor process noise). Requires filtered.store data;
+// throws InvalidArgument otherwise. During an exact diffuse phase the filter stores P_* + κP_∞,
+// so smoothed values there are those of the approximate diffuse prior κ.
+SmootherResult rts_smoother(const FilterResult& filtered);
+
+}  // namespace latent::statespace
