@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "latent/core/status.hpp"
+#include "latent/variance/biweight.hpp"
 
 namespace latent::variance {
 
@@ -17,6 +18,9 @@ struct WaveletVarianceOptions {
   bool robust = false;      // Tukey biweight M-estimator of scale (MATHS §2.5)
   double efficiency = 0.6;  // requested Gaussian efficiency of the robust estimator, in (0, 1)
   double alpha = 0.05;      // 1 − confidence level of the intervals (0.05: 95 %)
+  // > 0 overrides the constant derived from `efficiency` (only to reproduce other tools' outputs;
+  // the reported efficiency is then the true one of this c).
+  double tuning_constant = 0.0;
 };
 
 struct WaveletVariance {
@@ -31,7 +35,9 @@ struct WaveletVariance {
   bool robust = false;
   double efficiency = 1.0;  // 1 for classical
   double alpha = 0.05;
-  std::string estimator;  // "classical" or "robust(eff=0.6, c=4.400)"
+  std::string estimator;              // "classical" or "robust(eff=0.6, c=4.400)"
+  double tuning_constant = 0.0;       // c of the biweight (robust only)
+  Eigen::VectorXi robust_iterations;  // passes over the coefficients per level (robust only)
   Status status = Status::ok;
   std::string message;
   int levels() const { return static_cast<int>(scales.size()); }
@@ -42,8 +48,10 @@ struct WaveletVariance {
 WaveletVariance wavelet_variance(std::span<const double> x, const WaveletVarianceOptions& opt = {},
                                  double rate_hz = 1.0);
 
-// Biweight tuning constant c for Gaussian efficiency eff of the scale M-estimator (MATHS §2.5).
-double biweight_tuning_constant(double efficiency);
+// Biweight tuning constant: see biweight.hpp (biweight_tuning_constant(efficiency)).
+
+// Default number of levels ⌊log₂N⌋ − 1 (MATHS 2.2); the largest allowed is ⌊log₂N⌋ (M_J ≥ 1).
+int default_wavelet_levels(std::int64_t n);
 
 // Estimated covariance of ν̂ from the data (MATHS §2.4): cross-autocovariances of the coefficient
 // series of every pair of levels, summed up to lag `max_lag` (0 = automatic).

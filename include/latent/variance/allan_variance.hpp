@@ -1,0 +1,84 @@
+#pragma once
+// Allan-type variances (MATHS 3): overlapping and non-overlapping Allan, modified Allan,
+// overlapping Hadamard (NIST SP 1065, Riley 2008), on octave / decade / all / log-spaced cluster
+// sizes, with Greenhall–Riley equivalent degrees of freedom and χ² intervals as Stable32 prints
+// them.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "latent/core/status.hpp"
+
+namespace latent::variance {
+
+enum class AllanType {
+  overlapping,               // OAVAR, MATHS 3.1
+  non_overlapping,           // AVAR on all consecutive disjoint cluster pairs, MATHS 3.2
+  modified,                  // MVAR (SP 1065 eq. 14); TDEV = τ·MDEV/√3
+  hadamard,                  // overlapping Hadamard variance (SP 1065 eq. 18)
+  hadamard_non_overlapping,  // plain Hadamard variance (Stable32 "Hadamard")
+};
+
+enum class TauGridKind {
+  octave,      // m = 1, 2, 4, …
+  decade,      // m = 1, 2, 4, 10, 20, 40, 100, … (Stable32 "decade")
+  all,         // every m
+  per_decade,  // `per_decade` log-spaced m per decade (rounded, unique)
+  explicit_m,  // exactly the sizes in `m` (those beyond the data are dropped)
+};
+
+struct TauGrid {
+  TauGridKind kind = TauGridKind::octave;
+  int per_decade = 10;  // for per_decade
+  // Largest m: 0 = Stable32's rule m ≤ N / stop ratio (5 for non-overlapping Allan and Hadamard,
+  // 4 for overlapping Allan, modified and overlapping Hadamard; Riley, "The evolution of
+  // Stable32").
+  std::int64_t max_m = 0;
+  std::vector<std::int64_t> m;  // for explicit_m
+};
+
+// Cluster sizes (averaging factors) for n_samples data points (phase or frequency points as given;
+// the stop ratio applies to that count, as in Stable32). Throws InvalidArgument if n_samples < 2
+// or the grid is invalid.
+std::vector<std::int64_t> cluster_sizes(std::int64_t n_samples, AllanType type,
+                                        const TauGrid& grid);
+
+struct AllanOptions {
+  AllanType type = AllanType::overlapping;
+  TauGrid taus;
+  double confidence =
+      0.683;              // two-sided confidence of the deviation interval (Stable32 default 1σ)
+  bool intervals = true;  // compute EDF and χ² intervals
+  std::optional<int> noise_alpha;  // power-law exponent α ∈ {−2..2} if known; else identified per τ
+};
+
+struct AllanResult {
+  std::vector<std::int64_t> m;  // cluster size (averaging factor)
+  Eigen::VectorXd tau_s;        // m·τ₀ [s]
+  Eigen::VectorXd variance;     // σ²(τ)
+  Eigen::VectorXd deviation;    // σ(τ)
+  Eigen::VectorXd dev_low;      // interval of σ at `confidence` (0 if not computed)
+  Eigen::VectorXd dev_high;
+  Eigen::VectorXd edf;                // equivalent degrees of freedom (0 if not computed)
+  std::vector<std::int64_t> n_terms;  // number of squared differences in the sum
+  std::vector<int> alpha;             // power-law noise exponent used (identified or given)
+  double rate_hz = 1.0;               // 1/τ₀
+  AllanType type = AllanType::overlapping;
+  Status status = Status::ok;
+  std::string message;
+};
+
+// y: rate / fractional-frequency samples at rate_hz (IMU rates are "frequency" data).
+AllanResult allan_variance(std::span<const double> y, double rate_hz, const AllanOptions& opt = {});
+// x: phase (time-error) samples [s] spaced τ₀.
+AllanResult allan_variance_phase(std::span<const double> x, double tau0_s,
+                                 const AllanOptions& opt = {});
+
+// Time deviation TDEV(τ) = τ·MDEV(τ)/√3 from a modified-Allan result (intervals scaled alike).
+AllanResult time_deviation(const AllanResult& modified);
+
+}  // namespace latent::variance

@@ -1,0 +1,156 @@
+// Confidence intervals of Allan-type deviations as Stable32 computes them: power-law noise α per τ
+// (given, or identified by the lag-1 autocorrelation method of Riley & Greenhall 2004, with the
+// B1 bias-ratio method when too few averaged points remain), EDF by Greenhall & Riley (2003), and
+// χ² quantiles at the requested confidence.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "latent/core/distributions.hpp"
+#include "variance/allan_intervals.hpp"
+
+namespace latent::variance::detail {
+namespace {
+
+double lag1_autocorrelation(const std::vector<double>& z) {
+  const auto n = z.size();
+  double mean = 0;
+  for (double v : z) mean += v;
+  mean /= static_cast<double>(n);
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = z[i] - mean;
+    den += a * a;
+    if (i + 1 < n) num += a * (z[i + 1] - mean);
+  }
+  return den > 0 ? num / den : 0.0;
+}
+
+// Series the noise identification works on at averaging factor m: phase decimated by m, or
+// frequency averaged over disjoint clusters of m (for the modified variance the phase is
+// averaged too, which is what separates flicker from white PM).
+std::vector<double> prepare(std::span<const double> data, bool phase, std::int64_t m,
+                            AllanType type) {
+  std::vector<double> z;
+  const auto n = static_cast<std::int64_t>(data.size());
+  if (phase && type != AllanType::modified) {
+    for (std::int64_t i = 0; i < n; i += m) z.push_back(data[i]);
+  } else {
+    for (std::int64_t i = 0; i + m <= n; i += m) {
+      double s = 0;
+      for (std::int64_t k = 0; k < m; ++k) s += data[i + k];
+      z.push_back(s / static_cast<double>(m));
+    }
+  }
+  return z;
+}
+
+// Barnes' bias ratio B1(N, μ) = N(1 − N^μ) / (2(N − 1)(1 − 2^μ)), μ = 0 as the limit.
+double b1_theory(double n, double mu) {
+  if (mu == 0.0) return n * std::log(n) / (2.0 * (n - 1.0) * std::log(2.0));
+  return n * (1.0 - std::pow(n, mu)) / (2.0 * (n - 1.0) * (1.0 - std::pow(2.0, mu)));
+}
+
+int b1_noise(const std::vector<double>& freq_means) {
+  const auto n = static_cast<double>(freq_means.size());
+  double mean = 0;
+  for (double v : freq_means) mean += v;
+  mean /= n;
+  double ss = 0, av = 0;
+  for (std::size_t i = 0; i < freq_means.size(); ++i) {
+    ss += (freq_means[i] - mean) * (freq_means[i] - mean);
+    if (i + 1 < freq_means.size())
+      av += (freq_means[i + 1] - freq_means[i]) * (freq_means[i + 1] - freq_means[i]);
+  }
+  const double b1 = (ss / (n - 1.0)) / (av / (2.0 * (n - 1.0)));
+  // α = −2, −1, 0, ≥1 ↔ μ = 1, 0, −1, −2; decide on the log scale at the geometric means.
+  const int alphas[] = {-2, -1, 0, 1};
+  const double mus[] = {1.0, 0.0, -1.0, -2.0};
+  int best = 0;
+  for (int i = 1; i < 4; ++i) {
+    const double boundary = std::sqrt(b1_theory(n, mus[i - 1]) * b1_theory(n, mus[i]));
+    if (b1 < boundary) best = i;
+  }
+  return alphas[best];
+}
+
+}  // namespace
+
+int identify_noise(std::span<const double> data, bool phase, std::int64_t m, AllanType type,
+                   double /*tau0*/) {
+  std::vector<double> z = prepare(data, phase, m, type);
+  const int dmax =
+      (type == AllanType::hadamard || type == AllanType::hadamard_non_overlapping) ? 3 : 2;
+  if (z.size() >= 30) {
+    for (int d = 0;; ++d) {
+      const double r1 = lag1_autocorrelation(z);
+      const double delta = r1 / (1.0 + r1);
+      if (delta < 0.25 || d >= dmax) {
+        const double p = -2.0 * (delta + d);
+        int alpha = static_cast<int>(std::lround(p)) + (phase ? 2 : 0);
+        return std::clamp(alpha, -2, 2);
+      }
+      for (std::size_t i = 0; i + 1 < z.size(); ++i) z[i] = z[i + 1] - z[i];
+      z.pop_back();
+    }
+  }
+  // Few points: B1 ratio on frequency cluster means.
+  std::vector<double> f;
+  if (phase) {
+    const auto n = static_cast<std::int64_t>(data.size());
+    for (std::int64_t i = 0; i + m < n; i += m) f.push_back(data[i + m] - data[i]);
+  } else {
+    f = prepare(data, false, m, AllanType::overlapping);
+  }
+  if (f.size() < 3) return 0;
+  return b1_noise(f);
+}
+
+void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<const double> y,
+                          bool phase_input, const AllanOptions& opt) {
+  const auto n_phase = static_cast<std::int64_t>(x.size());
+  const double tau0 = 1.0 / r.rate_hz;
+  std::span<const double> data = phase_input ? x : y;
+  const double p_hi = 0.5 * (1.0 + opt.confidence);
+  const double p_lo = 0.5 * (1.0 - opt.confidence);
+  for (std::size_t i = 0; i < r.m.size(); ++i) {
+    const std::int64_t m = r.m[i];
+    const int alpha =
+        opt.noise_alpha ? *opt.noise_alpha : identify_noise(data, phase_input, m, r.type, tau0);
+    r.alpha[i] = alpha;
+    int d = 2;
+    std::int64_t F = m, S = m;
+    switch (r.type) {
+      case AllanType::overlapping:
+        break;
+      case AllanType::non_overlapping:
+        S = 1;
+        break;
+      case AllanType::modified:
+        F = 1;
+        break;
+      case AllanType::hadamard:
+        d = 3;
+        break;
+      case AllanType::hadamard_non_overlapping:
+        d = 3;
+        S = 1;
+        break;
+    }
+    const double edf = greenhall_edf(alpha, d, m, F, S, n_phase);
+    const double dev = r.deviation[i];
+    if (edf > 0 && std::isfinite(dev)) {
+      r.edf[i] = edf;
+      r.dev_low[i] = dev * std::sqrt(edf / chi2_quantile(p_hi, edf));
+      r.dev_high[i] = dev * std::sqrt(edf / chi2_quantile(p_lo, edf));
+    } else if (std::isfinite(dev) && r.n_terms[i] > 0) {
+      // Rough fallback (MATHS 3.3): relative error 1/√(2(N/m − 1)) of the deviation.
+      const double k = static_cast<double>(n_phase - 1) / static_cast<double>(m);
+      const double e = normal_quantile(p_hi) / std::sqrt(2.0 * std::max(k - 1.0, 1.0));
+      r.dev_low[i] = dev * std::max(1.0 - e, 1e-3);
+      r.dev_high[i] = dev * (1.0 + e);
+    }
+  }
+}
+
+}  // namespace latent::variance::detail

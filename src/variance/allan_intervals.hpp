@@ -1,0 +1,25 @@
+#pragma once
+// Internal: equivalent degrees of freedom (Greenhall & Riley 2003), power-law noise identification
+// (lag-1 autocorrelation, Riley & Greenhall 2004; B1 ratio for few points) and χ² intervals.
+#include <cstdint>
+#include <span>
+
+#include "latent/variance/allan_variance.hpp"
+
+namespace latent::variance::detail {
+
+// EDF of a variance built from d-th differences (d = 2 Allan, 3 Hadamard) of N phase points at
+// averaging factor m, filter factor F (m unmodified, 1 modified), stride factor S (m overlapped,
+// 1 non-overlapped), power-law noise α. Returns 0 when undefined (N too short or α + 2d ≤ 1).
+double greenhall_edf(int alpha, int d, std::int64_t m, std::int64_t F, std::int64_t S,
+                     std::int64_t n_phase);
+
+// Power-law exponent α ∈ {−2..2} at averaging factor m by the lag-1 autocorrelation method;
+// the B1/R(n) ratio method when fewer than 30 averaged points remain. `phase` says what `data` is.
+int identify_noise(std::span<const double> data, bool phase, std::int64_t m, AllanType type,
+                   double tau0);
+
+void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<const double> y,
+                          bool phase_input, const AllanOptions& opt);
+
+}  // namespace latent::variance::detail

@@ -1,0 +1,288 @@
+#include "latent/variance/allan_variance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "latent/core/distributions.hpp"
+#include "latent/core/error.hpp"
+#include "variance/allan_intervals.hpp"
+#include "variance/haar_pyramid.hpp"
+
+namespace latent::variance {
+namespace {
+
+int stop_ratio(AllanType t) {
+  switch (t) {
+    case AllanType::non_overlapping:
+    case AllanType::hadamard_non_overlapping:
+      return 5;
+    default:
+      return 4;
+  }
+}
+
+// Largest m with at least one term, given N phase points.
+std::int64_t max_m_defined(std::int64_t n_phase, AllanType t) {
+  switch (t) {
+    case AllanType::overlapping:
+    case AllanType::non_overlapping:
+      return (n_phase - 1) / 2;
+    case AllanType::modified:
+      return (n_phase + 1) / 3;  // N − 3m + 1 ≥ 1
+    case AllanType::hadamard:
+    case AllanType::hadamard_non_overlapping:
+      return (n_phase - 1) / 3;
+  }
+  return 0;
+}
+
+void check_series(std::span<const double> v, const char* fn, const char* name, std::size_t min_n) {
+  if (v.size() < min_n)
+    throw InvalidArgument(std::string(fn) + ": " + name + " has " + std::to_string(v.size()) +
+                          " samples, expected at least " + std::to_string(min_n));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw InvalidArgument(std::string(fn) + ": " + name + "[" + std::to_string(i) +
+                            "] = " + std::to_string(v[i]) + ", expected a finite number");
+}
+
+void check_options(const AllanOptions& opt, const char* fn) {
+  if (!(opt.confidence > 0.0 && opt.confidence < 1.0))
+    throw InvalidArgument(std::string(fn) + ": confidence = " + std::to_string(opt.confidence) +
+                          ", expected a value in (0, 1)");
+  if (opt.noise_alpha && (*opt.noise_alpha < -2 || *opt.noise_alpha > 2))
+    throw InvalidArgument(std::string(fn) + ": noise_alpha = " + std::to_string(*opt.noise_alpha) +
+                          ", expected an integer in −2..2");
+}
+
+// Σ over the terms of the squared difference of order d (2: Allan, 3: Hadamard) of phase x at lag
+// m, with start indices stepping by `stride` (1 overlapping, m non-overlapping).
+long double sum_sq_diff(std::span<const double> x, std::int64_t m, int d, std::int64_t stride,
+                        std::int64_t& terms) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  const std::int64_t last = n - 1 - d * m;  // last start index
+  long double s = 0;
+  terms = 0;
+  double acc = 0;
+  int k = 0;
+  for (std::int64_t i = 0; i <= last; i += stride) {
+    const double v = d == 2 ? x[i + 2 * m] - 2.0 * x[i + m] + x[i]
+                            : x[i + 3 * m] - 3.0 * x[i + 2 * m] + 3.0 * x[i + m] - x[i];
+    acc += v * v;
+    ++terms;
+    if (++k == 1024) {  // blocked summation: bounded rounding growth at N = 1e8
+      s += acc;
+      acc = 0;
+      k = 0;
+    }
+  }
+  return s + acc;
+}
+
+// Modified Allan (SP 1065 eq. 14): Σ_j [Σ_{i=j}^{j+m−1} (x_{i+2m} − 2x_{i+m} + x_i)]², j = 0..N−3m,
+// with the inner sum updated by one term in, one term out.
+long double sum_sq_modified(std::span<const double> x, std::int64_t m, std::int64_t& terms) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  auto d2 = [&](std::int64_t i) { return x[i + 2 * m] - 2.0 * x[i + m] + x[i]; };
+  terms = n - 3 * m + 1;
+  if (terms < 1) {
+    terms = 0;
+    return 0;
+  }
+  long double inner = 0;
+  for (std::int64_t i = 0; i < m; ++i) inner += d2(i);
+  long double s = inner * inner;
+  for (std::int64_t j = 1; j < terms; ++j) {
+    inner += static_cast<long double>(d2(j + m - 1)) - d2(j - 1);
+    s += inner * inner;
+  }
+  return s;
+}
+
+// x_phase may be empty when only the octave overlapping path (on y) is needed; n_phase is then
+// still the phase length N_y + 1.
+AllanResult compute(std::span<const double> x_phase, std::span<const double> y_freq,
+                    std::int64_t n_phase, std::int64_t n_given, bool phase_input, double tau0,
+                    const AllanOptions& opt) {
+  AllanResult r;
+  r.rate_hz = 1.0 / tau0;
+  r.type = opt.type;
+  r.m = cluster_sizes(n_given, opt.type, opt.taus);
+  std::erase_if(r.m, [&](std::int64_t m) { return m > max_m_defined(n_phase, opt.type); });
+  const auto k = static_cast<Eigen::Index>(r.m.size());
+  r.tau_s.resize(k);
+  r.variance.resize(k);
+  r.deviation.resize(k);
+  r.dev_low = Eigen::VectorXd::Zero(k);
+  r.dev_high = Eigen::VectorXd::Zero(k);
+  r.edf = Eigen::VectorXd::Zero(k);
+  r.n_terms.assign(r.m.size(), 0);
+  r.alpha.assign(r.m.size(), 0);
+
+  // Octave overlapping Allan on frequency data: AV(m) = 2 ν̂²(τ = 2m) exactly (MATHS 1.2), from
+  // the one-pass Haar pyramid.
+  const bool octave =
+      std::all_of(r.m.begin(), r.m.end(), [](std::int64_t m) { return (m & (m - 1)) == 0; });
+  std::vector<double> wv_sums;
+  if (opt.type == AllanType::overlapping && octave && !y_freq.empty() && k > 0) {
+    const int top = static_cast<int>(std::log2(static_cast<double>(r.m.back()))) + 1;
+    const auto sums = detail::haar_modwt_sums(y_freq, top);
+    wv_sums = sums.sum_squares;
+  }
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const std::int64_t m = r.m[i];
+    const double tau = static_cast<double>(m) * tau0;
+    r.tau_s[i] = tau;
+    std::int64_t terms = 0;
+    long double s = 0;
+    double norm = 0;  // variance = s / (norm · terms)
+    switch (opt.type) {
+      case AllanType::overlapping:
+        if (!wv_sums.empty()) {
+          const int level = static_cast<int>(std::log2(static_cast<double>(m))) + 1;
+          terms = n_phase - 2 * m;
+          // Σ W² = ¼ Σ (ȳ_{k+m} − ȳ_k)²; AV = Σ diff² / (2 terms) = 2 Σ W² / terms.
+          s = wv_sums[level - 1];
+          norm = 0.5;
+        } else {
+          s = sum_sq_diff(x_phase, m, 2, 1, terms);
+          norm = 2.0 * tau * tau;
+        }
+        break;
+      case AllanType::non_overlapping:
+        s = sum_sq_diff(x_phase, m, 2, m, terms);
+        norm = 2.0 * tau * tau;
+        break;
+      case AllanType::modified:
+        s = sum_sq_modified(x_phase, m, terms);
+        norm = 2.0 * tau * tau * static_cast<double>(m) * static_cast<double>(m);
+        break;
+      case AllanType::hadamard:
+        s = sum_sq_diff(x_phase, m, 3, 1, terms);
+        norm = 6.0 * tau * tau;
+        break;
+      case AllanType::hadamard_non_overlapping:
+        s = sum_sq_diff(x_phase, m, 3, m, terms);
+        norm = 6.0 * tau * tau;
+        break;
+    }
+    r.n_terms[i] = terms;
+    r.variance[i] = terms > 0 ? static_cast<double>(s / (static_cast<long double>(norm) * terms))
+                              : std::nan("");
+    r.deviation[i] = std::sqrt(r.variance[i]);
+  }
+  if (opt.intervals) detail::fill_allan_intervals(r, x_phase, y_freq, phase_input, opt);
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::int64_t> cluster_sizes(std::int64_t n_samples, AllanType type,
+                                        const TauGrid& grid) {
+  if (n_samples < 2)
+    throw InvalidArgument("cluster_sizes: n_samples = " + std::to_string(n_samples) +
+                          ", expected at least 2");
+  if (grid.max_m < 0)
+    throw InvalidArgument("cluster_sizes: max_m = " + std::to_string(grid.max_m) +
+                          ", expected 0 (Stable32 stop ratio) or > 0");
+  const std::int64_t max_m = grid.max_m > 0 ? grid.max_m : n_samples / stop_ratio(type);
+  std::vector<std::int64_t> out;
+  switch (grid.kind) {
+    case TauGridKind::octave:
+      for (std::int64_t m = 1; m <= max_m; m *= 2) out.push_back(m);
+      break;
+    case TauGridKind::decade:
+      for (std::int64_t d = 1; d <= max_m; d *= 10)
+        for (std::int64_t f : {1, 2, 4})
+          if (d * f <= max_m) out.push_back(d * f);
+      break;
+    case TauGridKind::all:
+      for (std::int64_t m = 1; m <= max_m; ++m) out.push_back(m);
+      break;
+    case TauGridKind::per_decade: {
+      if (grid.per_decade < 1)
+        throw InvalidArgument("cluster_sizes: per_decade = " + std::to_string(grid.per_decade) +
+                              ", expected at least 1");
+      std::set<std::int64_t> s;
+      for (int i = 0;; ++i) {
+        const auto m =
+            static_cast<std::int64_t>(std::llround(std::pow(10.0, double(i) / grid.per_decade)));
+        if (m > max_m) break;
+        s.insert(m);
+      }
+      out.assign(s.begin(), s.end());
+      break;
+    }
+    case TauGridKind::explicit_m:
+      for (std::int64_t m : grid.m) {
+        if (m < 1)
+          throw InvalidArgument("cluster_sizes: explicit m = " + std::to_string(m) +
+                                ", expected values ≥ 1");
+        out.push_back(m);
+      }
+      break;
+  }
+  return out;
+}
+
+AllanResult allan_variance(std::span<const double> y, double rate_hz, const AllanOptions& opt) {
+  check_series(y, "allan_variance", "y", 2);
+  check_options(opt, "allan_variance");
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
+    throw InvalidArgument("allan_variance: rate_hz = " + std::to_string(rate_hz) +
+                          ", expected a finite value > 0");
+  const double tau0 = 1.0 / rate_hz;
+  // MATHS 3.3: x = [0, cumsum(y − ȳ)]·τ₀ (N + 1 phase points). Skipped when the octave
+  // overlapping path needs only y and no intervals are asked.
+  std::vector<double> x;
+  const bool need_x = !(opt.type == AllanType::overlapping &&
+                        opt.taus.kind == TauGridKind::octave && !opt.intervals);
+  if (need_x) {
+    const double mean = detail::accurate_mean(y);
+    x.resize(y.size() + 1);
+    long double acc = 0;
+    x[0] = 0;
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      acc += static_cast<long double>(y[i]) - mean;
+      x[i + 1] = static_cast<double>(acc * tau0);
+    }
+  } else {
+    x.resize(0);
+  }
+  return compute(x, y, static_cast<std::int64_t>(y.size()) + 1, static_cast<std::int64_t>(y.size()),
+                 false, tau0, opt);
+}
+
+AllanResult allan_variance_phase(std::span<const double> x, double tau0_s,
+                                 const AllanOptions& opt) {
+  check_series(x, "allan_variance_phase", "x", 3);
+  check_options(opt, "allan_variance_phase");
+  if (!(tau0_s > 0.0) || !std::isfinite(tau0_s))
+    throw InvalidArgument("allan_variance_phase: tau0_s = " + std::to_string(tau0_s) +
+                          ", expected a finite value > 0");
+  std::vector<double> y;
+  if (opt.type == AllanType::overlapping && opt.taus.kind == TauGridKind::octave) {
+    y.resize(x.size() - 1);
+    for (std::size_t i = 0; i + 1 < x.size(); ++i) y[i] = (x[i + 1] - x[i]) / tau0_s;
+  }
+  return compute(x, y, static_cast<std::int64_t>(x.size()), static_cast<std::int64_t>(x.size()),
+                 true, tau0_s, opt);
+}
+
+AllanResult time_deviation(const AllanResult& mod) {
+  if (mod.type != AllanType::modified)
+    throw InvalidArgument("time_deviation: result type is not AllanType::modified");
+  AllanResult r = mod;
+  for (Eigen::Index i = 0; i < r.tau_s.size(); ++i) {
+    const double f = r.tau_s[i] / std::sqrt(3.0);
+    r.deviation[i] *= f;
+    r.variance[i] *= f * f;
+    r.dev_low[i] *= f;
+    r.dev_high[i] *= f;
+  }
+  return r;
+}
+
+}  // namespace latent::variance

@@ -1,0 +1,132 @@
+#include "latent/variance/allan_variance.hpp"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "latent/core/error.hpp"
+#include "latent/core/random.hpp"
+
+namespace lv = latent::variance;
+
+namespace {
+lv::AllanOptions exact(lv::AllanType t, std::vector<std::int64_t> m) {
+  lv::AllanOptions o;
+  o.type = t;
+  o.intervals = false;
+  o.taus.kind = lv::TauGridKind::explicit_m;
+  o.taus.m = std::move(m);
+  return o;
+}
+}  // namespace
+
+TEST(AllanVariance, HandComputedFiveSamples) {
+  // y = 1, 3, 2, 5, 4 (frequency data, τ₀ = 1). Worked by hand:
+  //  overlapping m=1: first differences 2, −1, 3, −1 → 15/(2·4) = 1.875
+  //  overlapping m=2: means 2, 2.5, 3.5, 4.5; (ȳ_{k+2} − ȳ_k) = 1.5, 2 → 6.25/(2·2) = 1.5625
+  //  non-overlapping m=2: clusters (1,3), (2,5) → means 2, 3.5 → 1.5²/2 = 1.125
+  //  modified m=2: one term, inner sum of y-differences (y2−y0)+(y3−y1)+(y3−y1)+(y4−y2) = 7
+  //                → 49/(2·m⁴·1) = 49/32
+  //  Hadamard m=1: second differences of y: −3, 4, −4 → 41/(6·3)
+  const std::vector<double> y{1, 3, 2, 5, 4};
+  auto ov = lv::allan_variance(y, 1.0, exact(lv::AllanType::overlapping, {1, 2}));
+  ASSERT_EQ(ov.m.size(), 2u);
+  EXPECT_NEAR(ov.variance[0], 1.875, 1e-14);
+  EXPECT_NEAR(ov.variance[1], 1.5625, 1e-14);
+  EXPECT_EQ(ov.n_terms[0], 4);
+  EXPECT_EQ(ov.n_terms[1], 2);
+  auto no = lv::allan_variance(y, 1.0, exact(lv::AllanType::non_overlapping, {1, 2}));
+  EXPECT_NEAR(no.variance[0], 1.875, 1e-14);
+  EXPECT_NEAR(no.variance[1], 1.125, 1e-14);
+  EXPECT_EQ(no.n_terms[1], 1);
+  auto mo = lv::allan_variance(y, 1.0, exact(lv::AllanType::modified, {1, 2}));
+  EXPECT_NEAR(mo.variance[0], 1.875, 1e-14);
+  EXPECT_NEAR(mo.variance[1], 49.0 / 32.0, 1e-14);
+  auto ha = lv::allan_variance(y, 1.0, exact(lv::AllanType::hadamard, {1}));
+  EXPECT_NEAR(ha.variance[0], 41.0 / 18.0, 1e-14);
+  // τ in seconds at 10 Hz.
+  auto ten = lv::allan_variance(y, 10.0, exact(lv::AllanType::overlapping, {1, 2}));
+  EXPECT_DOUBLE_EQ(ten.tau_s[1], 0.2);
+  EXPECT_NEAR(ten.variance[0], 1.875, 1e-14);  // frequency data: AV does not scale with τ₀
+}
+
+TEST(AllanVariance, OctavePyramidPathEqualsDifferencePath) {
+  std::vector<double> y(10000);
+  latent::Rng(3).fill_normal(y);
+  for (double& v : y) v += 3.0;
+  lv::AllanOptions oct;
+  oct.intervals = false;
+  const auto a = lv::allan_variance(y, 1.0, oct);  // octave → Haar pyramid
+  auto b = lv::allan_variance(y, 1.0, exact(lv::AllanType::overlapping, a.m));
+  oct.intervals = true;
+  const auto c = lv::allan_variance(y, 1.0, oct);  // with phase (for intervals)
+  ASSERT_EQ(a.m.size(), b.m.size());
+  ASSERT_EQ(a.m.back(), 2048);  // 10000 / stop ratio 4 = 2500
+  for (std::size_t i = 0; i < a.m.size(); ++i) {
+    EXPECT_NEAR(a.variance[i] / b.variance[i], 1.0, 1e-11) << a.m[i];
+    EXPECT_NEAR(c.variance[i] / b.variance[i], 1.0, 1e-11) << a.m[i];
+    EXPECT_EQ(a.n_terms[i], b.n_terms[i]);
+    EXPECT_EQ(a.n_terms[i], 10000 - 2 * a.m[i] + 1);  // all N − 2m + 1 terms (MATHS 3.1)
+  }
+}
+
+TEST(AllanVariance, WhiteNoiseIsSigma2OverM) {
+  // WN: AV = σ²/m (MATHS 1.2); overlapping and non-overlapping, checked against their own 99 %
+  // intervals with α = 0 given (deterministic seed).
+  std::vector<double> y(1 << 15);
+  latent::Rng(77).fill_normal(y, 2.0);
+  for (auto t : {lv::AllanType::overlapping, lv::AllanType::non_overlapping,
+                 lv::AllanType::modified, lv::AllanType::hadamard}) {
+    lv::AllanOptions o;
+    o.type = t;
+    o.confidence = 0.99;
+    o.noise_alpha = 0;
+    const auto r = lv::allan_variance(y, 1.0, o);
+    for (std::size_t i = 0; i < r.m.size(); ++i) {
+      const double m = static_cast<double>(r.m[i]);
+      // Modified AV of white FM: (1/m)·(1/2 + 1/(2m²)) · 2 … use the exact SP 1065 ratio:
+      // Mod σ² / σ² → 1/2 for large m; at m = 1 they are equal. Only the unmodified and
+      // Hadamard are checked against σ²/m directly.
+      double truth = 4.0 / m;
+      if (t == lv::AllanType::modified) continue;
+      EXPECT_LE(r.dev_low[i], std::sqrt(truth)) << static_cast<int>(t) << " m=" << m;
+      EXPECT_GE(r.dev_high[i], std::sqrt(truth)) << static_cast<int>(t) << " m=" << m;
+    }
+  }
+}
+
+TEST(AllanVariance, Grids) {
+  EXPECT_EQ(lv::cluster_sizes(1001, lv::AllanType::overlapping, {}),
+            (std::vector<std::int64_t>{1, 2, 4, 8, 16, 32, 64, 128}));  // 1001/4 = 250
+  lv::TauGrid dec;
+  dec.kind = lv::TauGridKind::decade;
+  EXPECT_EQ(lv::cluster_sizes(241218, lv::AllanType::non_overlapping, dec),
+            (std::vector<std::int64_t>{1, 2, 4, 10, 20, 40, 100, 200, 400, 1000, 2000, 4000, 10000,
+                                       20000, 40000}));  // 241218/5 = 48243
+  lv::TauGrid all;
+  all.kind = lv::TauGridKind::all;
+  EXPECT_EQ(lv::cluster_sizes(20, lv::AllanType::overlapping, all).size(), 5u);
+  lv::TauGrid pd;
+  pd.kind = lv::TauGridKind::per_decade;
+  pd.per_decade = 3;
+  EXPECT_EQ(lv::cluster_sizes(400, lv::AllanType::overlapping, pd),
+            (std::vector<std::int64_t>{1, 2, 5, 10, 22, 46, 100}));  // 400/4 = 100
+}
+
+TEST(AllanVariance, BadInput) {
+  const std::vector<double> one{1.0};
+  EXPECT_THROW(lv::allan_variance(one, 1.0), latent::InvalidArgument);
+  std::vector<double> y(100, 1.0);
+  EXPECT_THROW(lv::allan_variance(y, -1.0), latent::InvalidArgument);
+  lv::AllanOptions o;
+  o.confidence = 1.0;
+  EXPECT_THROW(lv::allan_variance(y, 1.0, o), latent::InvalidArgument);
+  o.confidence = 0.683;
+  o.noise_alpha = 3;
+  EXPECT_THROW(lv::allan_variance(y, 1.0, o), latent::InvalidArgument);
+  y[3] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(lv::allan_variance(y, 1.0), latent::InvalidArgument);
+  EXPECT_THROW(lv::allan_variance_phase(std::vector<double>{1, 2}, 1.0), latent::InvalidArgument);
+}
