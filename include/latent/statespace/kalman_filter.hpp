@@ -39,7 +39,8 @@ class KalmanFilter {
   // Observed subsets: at most M rows, stored without heap allocation when M is fixed.
   using SubVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, M, 1>;
   using SubCov = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, M, M>;
-  using SubObs = Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::ColMajor, M, N>;
+  using SubObs = Eigen::Matrix<double, Eigen::Dynamic, N,
+                               (M == 1 && N != 1) ? Eigen::RowMajor : Eigen::ColMajor, M, N>;
 
   KalmanFilter() = default;
   KalmanFilter(const Vector& x0, const Matrix& P0) : x_(x0), P_(P0) {}
