@@ -27,6 +27,7 @@ class Model {
   // offending token and what was expected. Values may be omitted, positional or named.
   static Model parse(std::string_view text);
 
+  // Appends a component (throws InvalidArgument if null); its sampling rate becomes the model's.
   void add(std::unique_ptr<Process> p);
   std::size_t size() const { return components_.size(); }  // number of components
   const Process& operator[](std::size_t k) const { return *components_[k]; }
@@ -43,6 +44,15 @@ class Model {
   void set_from_unconstrained(const Eigen::VectorXd& u);
   Eigen::VectorXd d_values_d_unconstrained() const;
   std::vector<std::string> parameter_names() const;  // "GM[2].beta", "WN.sigma2", ...
+  // Index of component k's first parameter in values() (k == size() gives parameter_count()).
+  std::size_t parameter_offset(std::size_t k) const;
+
+  // Order-independent form for estimators (MATHS §4.3): components sorted by code, AR1 and GM
+  // (separately) by φ descending (GM: φ = e^{−β/f}); within a code, components without values
+  // follow those with values and keep their relative order. canonical_permutation()[i] is the index
+  // in *this of component i of canonical_order().
+  std::vector<std::size_t> canonical_permutation() const;
+  Model canonical_order() const;
 
   void set_rate_hz(double f);
   double rate_hz() const { return rate_hz_; }
@@ -60,13 +70,14 @@ class Model {
   double increment_autocovariance(std::int64_t h) const;
   double increment_mean() const;
 
-  // Simulates the sum into `out`, each component from stream (seed, component index), so the
-  // result is the same whatever the thread count. If `components` is non-null it receives each
-  // component (size() vectors of out.size()).
+  // Simulates the sum into `out` (overwritten), each component from stream (seed, component index),
+  // so the result is the same whatever the thread count. If `components` is non-null it receives
+  // each component (size() vectors of out.size()).
   void simulate(std::uint64_t seed, std::span<double> out,
                 std::vector<std::vector<double>>* components = nullptr) const;
 
-  // Text form; with values at full precision (parses back to the same numbers).
+  // Text form; with values at full precision (parses back to the same numbers). Consecutive
+  // components of one code without values print as "k*CODE".
   std::string to_string() const;
 
  private:

@@ -27,6 +27,10 @@ enum class Domain {
   unit,         // (0, 1): u = logit(v); AR1/MA1 under --imu-constraints
 };
 
+// True if v is finite and inside d; domain_text(d) describes d for messages ("(-1, 1)").
+bool in_domain(double v, Domain d);
+std::string_view domain_text(Domain d);
+
 struct ParameterInfo {
   std::string name;         // as in the text form: "sigma2", "phi", "beta", ...
   Domain domain;            // fixes the transform
@@ -78,6 +82,8 @@ class Process {
   // Values: empty until set (a model text without values). set_values validates (InvalidArgument
   // naming process, parameter, value and the expected domain).
   bool has_values() const { return values_.size() == static_cast<Eigen::Index>(size()); }
+  // Throws InvalidArgument unless the values are set (names the process and `what`).
+  void require_values(std::string_view what) const;
   const Eigen::VectorXd& values() const { return values_; }
   void set_values(const Eigen::VectorXd& v);
 
@@ -106,10 +112,13 @@ class Process {
   // Autocovariance of the increments ΔX_t = X_t − X_{t−1} (stationary for every process here, so
   // the covariance of the Haar WV estimator, MATHS §2.4, follows for any sum), and their mean (DR:
   // ω).
-  virtual double increment_autocovariance(std::int64_t h) const = 0;
+  // Default (stationary X): 2γ(h) − γ(h−1) − γ(h+1).
+  virtual double increment_autocovariance(std::int64_t h) const;
   virtual double increment_mean() const { return 0.0; }
 
-  // Exact simulation with stationary start (MATHS §1); ADDS the process to `out`.
+  // Exact simulation with stationary start (MATHS §1); ADDS the process to `out` (out[i] += x_i,
+  // x_i never depends on the previous content of out, so summing components is order-exact).
+  // Throws InvalidArgument if the values are not set.
   virtual void simulate_add(Rng& rng, std::span<double> out) const = 0;
 
   virtual ContinuousBlock continuous_block() const = 0;  // uses rate_hz()
@@ -127,6 +136,10 @@ class Process {
   Process& operator=(const Process&) = default;
   // Hook for extra checks beyond the domain (e.g. none by default).
   virtual void validate(const Eigen::VectorXd& /*v*/) const {}
+  // Throws InvalidArgument unless τ is finite and ≥ 1 (names the process and the value).
+  void require_scale(double tau) const;
+  // Throws InvalidArgument unless J is empty or has size() elements.
+  void require_jacobian(std::span<double> J) const;
 
   Eigen::VectorXd values_;
   std::vector<std::optional<Domain>> domain_override_;
