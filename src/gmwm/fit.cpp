@@ -1,0 +1,355 @@
+#include "latent/gmwm/fit.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "bootstrap.hpp"
+#include "canonical.hpp"
+#include "fit_inference.hpp"
+#include "latent/core/distributions.hpp"
+#include "latent/core/error.hpp"
+#include "latent/gmwm/objective.hpp"
+#include "optimiser.hpp"
+#include "starting_values.hpp"
+
+namespace latent::gmwm {
+
+std::string_view to_string(Weights w) {
+  switch (w) {
+    case Weights::diagonal:
+      return "diagonal";
+    case Weights::optimal:
+      return "optimal";
+    case Weights::bootstrap:
+      return "bootstrap";
+    case Weights::identity:
+      return "identity";
+    case Weights::user:
+      return "user";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Intervals c) {
+  switch (c) {
+    case Intervals::asymptotic:
+      return "asymptotic";
+    case Intervals::bootstrap:
+      return "bootstrap";
+    case Intervals::none:
+      return "none";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Independent random streams of one fit (Rng::derive(seed, stream, b)).
+constexpr std::uint64_t kStreamWeights = 1;  // kStreamIntervals = 2 in fit_inference.cpp
+
+void report(const Options& opt, std::string_view stage, double f) {
+  if (opt.progress) opt.progress(stage, f);
+}
+
+void validate_options(const Options& opt) {
+  if (!(opt.alpha > 0.0 && opt.alpha < 1.0)) {
+    throw InvalidArgument("gmwm::fit: options.alpha = " + std::to_string(opt.alpha) +
+                          "; expected a value in (0, 1)");
+  }
+  if (opt.robust && !(opt.efficiency > 0.0 && opt.efficiency < 1.0)) {
+    throw InvalidArgument("gmwm::fit: options.efficiency = " + std::to_string(opt.efficiency) +
+                          "; expected a value in (0, 1)");
+  }
+  const bool needs_b = opt.weights == Weights::bootstrap || opt.ci == Intervals::bootstrap;
+  if (needs_b && opt.bootstrap_replicates < 2) {
+    throw InvalidArgument("gmwm::fit: options.bootstrap_replicates = " +
+                          std::to_string(opt.bootstrap_replicates) + "; expected at least 2");
+  }
+  if (opt.max_iterations < 1) {
+    throw InvalidArgument("gmwm::fit: options.max_iterations = " +
+                          std::to_string(opt.max_iterations) + "; expected at least 1");
+  }
+}
+
+// Sign of the least-squares slope of x on t: DR's sign, which the WV cannot see (MATHS 9: keep it).
+double drift_sign_of(std::span<const double> x) {
+  const double n = static_cast<double>(x.size());
+  const double tbar = (n - 1) / 2;
+  double mean = 0;
+  for (double v : x) mean += v;
+  mean /= n;
+  double s = 0;
+  for (std::size_t t = 0; t < x.size(); ++t) s += (static_cast<double>(t) - tbar) * (x[t] - mean);
+  return s < 0 ? -1.0 : 1.0;
+}
+
+Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in,
+             const Options& opt, double drift_sign, std::string unit, Clock::time_point t_start,
+             double wv_seconds) {
+  validate_options(opt);
+  if (model_in.size() == 0) throw InvalidArgument("gmwm::fit: model is empty; expected a process");
+  model_in.require_identifiable();
+  const int J = wv.levels();
+  const int first = opt.first_level;
+  const int last = opt.last_level == 0 ? J : opt.last_level;
+  if (first < 1 || last > J || first > last) {
+    throw InvalidArgument("gmwm::fit: levels " + std::to_string(first) + ".." +
+                          std::to_string(last) +
+                          " requested; expected 1 ≤ first ≤ last ≤ J = " + std::to_string(J));
+  }
+  const int L = last - first + 1;
+  const auto p = static_cast<int>(model_in.parameter_count());
+  if (p > L) {
+    throw InvalidArgument("gmwm::fit: model '" + model_in.to_string() + "' has " +
+                          std::to_string(p) + " parameters but only " + std::to_string(L) +
+                          " WV levels are fitted (series of " + std::to_string(wv.n) +
+                          " samples); expected at most " + std::to_string(L) +
+                          " parameters: use a longer series or a smaller model");
+  }
+  const Eigen::VectorXd nu_hat = wv.variance.segment(first - 1, L);
+  if (!nu_hat.allFinite() || (nu_hat.array() <= 0.0).any()) {
+    if ((nu_hat.array() == 0.0).all()) {
+      throw InvalidArgument("gmwm::fit: the series is constant (every wavelet variance is 0)");
+    }
+    throw InvalidArgument(
+        "gmwm::fit: the wavelet variance has a zero or non-finite level; "
+        "expected positive values at every fitted level");
+  }
+  if (opt.use_start && !model_in.has_values()) {
+    throw InvalidArgument("gmwm::fit: options.use_start is set but model '" + model_in.to_string() +
+                          "' has no values");
+  }
+  if (opt.weights == Weights::user &&
+      (opt.omega.rows() != L || opt.omega.cols() != L || !opt.omega.allFinite())) {
+    throw InvalidArgument("gmwm::fit: options.omega is " + std::to_string(opt.omega.rows()) + "x" +
+                          std::to_string(opt.omega.cols()) + "; expected a finite " +
+                          std::to_string(L) + "x" + std::to_string(L) + " matrix");
+  }
+  const bool two_step = opt.weights == Weights::optimal || opt.weights == Weights::bootstrap;
+  if ((two_step || opt.ci == Intervals::bootstrap) && wv.n < 4) {
+    throw InvalidArgument("gmwm::fit: wv.n = " + std::to_string(wv.n) +
+                          "; the series length is needed for the optimal/bootstrap weights and "
+                          "bootstrap intervals");
+  }
+
+  Fit out;
+  out.settings = opt;
+  out.settings.progress = nullptr;
+  out.seed = opt.seed;
+  out.unit = std::move(unit);
+  out.rate_hz = wv.rate_hz;
+  out.wv = wv;
+  out.first_level = first;
+  out.last_level = last;
+  out.omega_kind = opt.weights;
+  out.timings.wavelet_variance = wv_seconds;
+
+  // The user's model with the fit's rate and constraints.
+  process::Model user(model_in);
+  user.set_rate_hz(wv.rate_hz);
+  if (opt.imu_constraints) {
+    for (std::size_t k = 0; k < user.size(); ++k) {
+      const auto info = user[k].parameter_info();
+      for (std::size_t i = 0; i < info.size(); ++i) {
+        if ((info[i].name == "phi" || info[i].name == "theta") &&
+            user[k].domain(i) == process::Domain::correlation) {
+          user[k].set_domain(i, process::Domain::unit);
+        }
+      }
+    }
+  }
+  const process::Model canonical0 = detail::canonical_order(user, nullptr);
+
+  std::vector<double> taus(static_cast<std::size_t>(L));
+  for (int i = 0; i < L; ++i) taus[static_cast<std::size_t>(i)] = wv.scales(first - 1 + i);
+
+  // First-step weights.
+  auto t0 = Clock::now();
+  Eigen::MatrixXd omega;
+  switch (opt.weights) {
+    case Weights::identity:
+      omega = Eigen::MatrixXd::Identity(L, L);
+      break;
+    case Weights::user:
+      omega = 0.5 * (opt.omega + opt.omega.transpose());
+      break;
+    default:
+      omega = diagonal_weights(wv, first, last);
+  }
+  Eigen::MatrixXd R = detail::residual_matrix(omega);
+  out.timings.weights += seconds_since(t0);
+
+  // Starting values (MATHS 4.3): refine each candidate on the relative criterion, then keep the
+  // best few by the weighted objective and optimise those.
+  t0 = Clock::now();
+  report(opt, "starting_values", 0.0);
+  std::vector<process::Model> starts;
+  if (opt.use_start) {
+    starts.push_back(canonical0);
+  } else {
+    const Eigen::MatrixXd R_rel = nu_hat.cwiseInverse().asDiagonal();
+    auto cands = detail::starting_candidates(canonical0, taus, nu_hat, drift_sign);
+    for (auto& c : cands) {
+      process::Model refined(c);
+      detail::optimise(refined, taus, nu_hat, R_rel, 200);
+      starts.push_back(std::move(refined));
+      starts.push_back(std::move(c));
+    }
+  }
+  std::vector<std::pair<double, std::size_t>> ranked;
+  for (std::size_t s = 0; s < starts.size(); ++s) {
+    const double f = weighted_objective(nu_hat, starts[s].wavelet_variance(taus), omega);
+    ranked.emplace_back(std::isfinite(f) ? f : std::numeric_limits<double>::infinity(), s);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  out.diagnostics.starts_tried = static_cast<int>(starts.size());
+  out.timings.starting_values = seconds_since(t0);
+
+  t0 = Clock::now();
+  report(opt, "optimise", 0.0);
+  const std::size_t n_polish = std::min<std::size_t>(ranked.size(), 3);
+  process::Model best;
+  detail::OptimiseResult best_res;
+  double best_f = std::numeric_limits<double>::infinity();
+  for (std::size_t r = 0; r < n_polish; ++r) {
+    process::Model m(starts[ranked[r].second]);
+    const auto res = detail::optimise(m, taus, nu_hat, R, opt.max_iterations);
+    const double f = weighted_objective(nu_hat, m.wavelet_variance(taus), omega);
+    if (res.usable && f < best_f) {
+      best_f = f;
+      best = std::move(m);
+      best_res = res;
+      out.diagnostics.start_objective = ranked[r].first;
+    }
+  }
+  if (!std::isfinite(best_f)) {
+    out.status = Status::numerical_failure;
+    out.message = "the optimiser produced no finite objective from any start";
+    best = starts[ranked.front().second];
+  }
+  best = detail::canonical_order(best, nullptr);
+  out.timings.optimise += seconds_since(t0);
+
+  // Second step (MATHS 4.2): Ω = V̂⁻¹ at the first-step fit, then re-estimate.
+  Eigen::MatrixXd V_boot;
+  const double eff = wv.robust ? wv.efficiency : 1.0;
+  variance::WaveletVarianceOptions wv_opt;
+  wv_opt.levels = J;
+  wv_opt.robust = wv.robust;
+  wv_opt.efficiency = wv.robust ? wv.efficiency : 0.6;
+  wv_opt.alpha = wv.alpha;
+  if (two_step && out.status == Status::ok) {
+    t0 = Clock::now();
+    report(opt, "weights", 0.0);
+    Eigen::MatrixXd V1;
+    if (opt.weights == Weights::optimal) {
+      V1 = model_wv_covariance(best, J, wv.n, first, last, eff);
+    } else {
+      const auto draws = detail::parametric_bootstrap(
+          best, opt.bootstrap_replicates, opt.seed, kStreamWeights, wv.n, wv_opt, first, last,
+          nullptr, opt.max_iterations, opt.threads, opt.progress, "weights");
+      V1 = detail::sample_covariance(draws.wv);
+      V_boot = V1;
+    }
+    const auto iw = inverse_weights(V1);
+    out.diagnostics.omega_regularised = iw.regularised;
+    out.diagnostics.omega_condition = iw.condition;
+    if (!iw.ok) {
+      out.status = Status::not_positive_definite;
+      out.message =
+          "the covariance of the WV at the first-step fit has a non-positive diagonal; "
+          "kept the diagonal weights";
+      V_boot.resize(0, 0);
+    } else {
+      omega = iw.omega;
+      R = detail::residual_matrix(omega);
+    }
+    out.timings.weights += seconds_since(t0);
+    t0 = Clock::now();
+    if (iw.ok) {
+      process::Model m(best);
+      const auto res = detail::optimise(m, taus, nu_hat, R, opt.max_iterations);
+      if (res.usable) {
+        best = detail::canonical_order(m, nullptr);
+        best_res = res;
+      }
+    }
+    out.timings.optimise += seconds_since(t0);
+  }
+  out.objective = weighted_objective(nu_hat, best.wavelet_variance(taus), omega);
+  out.omega = omega;
+  out.diagnostics.iterations = best_res.iterations;
+  out.diagnostics.termination = best_res.termination;
+  if (out.status == Status::ok && !best_res.converged) {
+    out.status = Status::not_converged;
+    out.message = "the optimiser stopped before convergence: " + best_res.termination;
+  }
+
+  // Inference (MATHS 4.4, 4.5).
+  t0 = Clock::now();
+  report(opt, "inference", 0.0);
+  detail::InferenceInput in{best,   user, taus,   nu_hat, omega, R,
+                            V_boot, wv,   wv_opt, first,  last,  opt};
+  detail::infer(in, out);
+  out.timings.inference = seconds_since(t0);
+  out.timings.total = seconds_since(t_start);
+  report(opt, "inference", 1.0);
+  return out;
+}
+
+}  // namespace
+
+Fit fit(const variance::WaveletVariance& wv, const process::Model& model, const Options& opt) {
+  const auto t0 = Clock::now();
+  if (wv.levels() < 1 || wv.variance.size() != wv.levels()) {
+    throw InvalidArgument("gmwm::fit: the wavelet variance has " +
+                          std::to_string(wv.variance.size()) + " values for " +
+                          std::to_string(wv.levels()) + " scales; expected at least one level");
+  }
+  return fit_impl(wv, model, opt, 1.0, "", t0, 0.0);
+}
+
+Fit fit(const SeriesView& x, const process::Model& model, const Options& opt) {
+  const auto t0 = Clock::now();
+  require_valid_rate(x.rate_hz, "gmwm::fit: series rate_hz");
+  require_finite(x.samples, "gmwm::fit: series");
+  if (x.samples.size() < 4) {
+    throw InvalidArgument("gmwm::fit: series has " + std::to_string(x.samples.size()) +
+                          " samples; expected at least 4 (and enough levels for the model)");
+  }
+  const auto [mn, mx] = std::minmax_element(x.samples.begin(), x.samples.end());
+  if (*mn == *mx) {
+    throw InvalidArgument("gmwm::fit: series is constant (every sample = " + std::to_string(*mn) +
+                          "); expected a varying signal");
+  }
+  validate_options(opt);
+  variance::WaveletVarianceOptions wo;
+  wo.levels = opt.levels;
+  wo.robust = opt.robust;
+  wo.efficiency = opt.efficiency;
+  wo.alpha = opt.alpha;
+  report(opt, "wavelet_variance", 0.0);
+  const auto wv = variance::wavelet_variance(x.samples, wo, x.rate_hz);
+  const double wv_s = seconds_since(t0);
+  return fit_impl(wv, model, opt, drift_sign_of(x.samples), std::string(x.unit), t0, wv_s);
+}
+
+Fit fit(std::span<const double> x, const process::Model& model, const Options& opt,
+        double rate_hz) {
+  SeriesView v;
+  v.samples = x;
+  v.rate_hz = rate_hz;
+  return fit(v, model, opt);
+}
+
+}  // namespace latent::gmwm

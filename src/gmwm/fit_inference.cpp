@@ -1,0 +1,291 @@
+#include "fit_inference.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "bootstrap.hpp"
+#include "canonical.hpp"
+#include "latent/core/distributions.hpp"
+#include "latent/gmwm/inference.hpp"
+#include "latent/gmwm/objective.hpp"
+#include "optimiser.hpp"
+
+namespace latent::gmwm::detail {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::uint64_t kStreamIntervals = 2;
+
+// Unconstrained transforms of MATHS 4.1 by domain: forward, inverse, and dv/du.
+double to_u(double v, process::Domain d) {
+  switch (d) {
+    case process::Domain::positive:
+      return std::log(v);
+    case process::Domain::correlation:
+      return std::atanh(v);
+    case process::Domain::unit:
+      return std::log(v / (1 - v));
+    case process::Domain::real:
+      return v;
+  }
+  return v;
+}
+double from_u(double u, process::Domain d) {
+  switch (d) {
+    case process::Domain::positive:
+      return std::exp(u);
+    case process::Domain::correlation:
+      return std::tanh(u);
+    case process::Domain::unit:
+      return 1 / (1 + std::exp(-u));
+    case process::Domain::real:
+      return u;
+  }
+  return u;
+}
+double dv_du(double v, process::Domain d) {
+  switch (d) {
+    case process::Domain::positive:
+      return v;
+    case process::Domain::correlation:
+      return 1 - v * v;
+    case process::Domain::unit:
+      return v * (1 - v);
+    case process::Domain::real:
+      return 1;
+  }
+  return 1;
+}
+
+std::string substitute_unit(std::string u, const std::string& unit) {
+  if (unit.empty()) return u;
+  const std::string diamond = "◇";
+  for (std::size_t pos = u.find(diamond); pos != std::string::npos; pos = u.find(diamond, pos)) {
+    u.replace(pos, diamond.size(), unit);
+    pos += unit.size();
+  }
+  return u;
+}
+
+void set_status(Fit& out, Status s, const std::string& msg) {
+  if (out.status == Status::ok) {
+    out.status = s;
+    out.message = msg;
+  } else if (!msg.empty()) {
+    out.message += "; " + msg;
+  }
+}
+
+}  // namespace
+
+void infer(const InferenceInput& in, Fit& out) {
+  const auto& user = in.user;
+  const auto pmap = user_parameter_map(in.fitted, user);
+  const auto cmap = user_component_map(in.fitted, user);
+  const auto off = offsets(user);
+  const auto p = static_cast<Eigen::Index>(pmap.size());
+  const auto L = static_cast<Eigen::Index>(in.taus.size());
+  const Eigen::VectorXd theta_c = in.fitted.values();
+  auto to_user = [&](const Eigen::VectorXd& tc) {
+    Eigen::VectorXd tu(p);
+    for (Eigen::Index i = 0; i < p; ++i) tu(i) = tc(pmap[static_cast<std::size_t>(i)]);
+    return tu;
+  };
+  out.theta = to_user(theta_c);
+  out.model = user;
+  out.model.set_values(out.theta);
+  std::vector<double> all_taus(in.wv.scales.data(), in.wv.scales.data() + in.wv.scales.size());
+  out.fitted_wv = out.model.wavelet_variance(all_taus);
+  out.fitted_wv_components = out.model.wavelet_variance_components(all_taus);
+
+  // Parameters at a bound (MATHS 4.4: report, never silent): φ at ±1 (or 0/1 under the IMU
+  // constraint), or a component whose WV is negligible at every fitted level.
+  const Eigen::MatrixXd comp_wv = in.fitted.wavelet_variance_components(in.taus);
+  std::vector<bool> at_bound(static_cast<std::size_t>(p), false);
+  std::string bound_names;
+  const auto names = user.parameter_names();
+  for (std::size_t k = 0; k < user.size(); ++k) {
+    const auto info = user[k].parameter_info();
+    const bool negligible =
+        (comp_wv.col(static_cast<Eigen::Index>(cmap[k])).array() < 1e-6 * in.nu_hat.array()).all();
+    for (std::size_t li = 0; li < info.size(); ++li) {
+      const auto i = static_cast<std::size_t>(off[k]) + li;
+      const double v = out.theta(static_cast<Eigen::Index>(i));
+      const auto d = user[k].domain(li);
+      bool b = d == process::Domain::positive && negligible;
+      if (d == process::Domain::correlation) b = std::abs(v) > 1 - 1e-6;
+      if (d == process::Domain::unit) b = v < 1e-6 || v > 1 - 1e-6;
+      if (info[li].name == "beta") b = b || std::exp(-v / user.rate_hz()) > 1 - 1e-6;
+      at_bound[i] = b;
+      if (b) bound_names += (bound_names.empty() ? "" : ", ") + names[i];
+    }
+  }
+  if (!bound_names.empty()) set_status(out, Status::at_bound, "at a bound: " + bound_names);
+
+  const double z = normal_quantile(1 - in.opt.alpha / 2);  // two-sided (MATHS 9)
+  out.parameters.resize(static_cast<std::size_t>(p));
+  for (std::size_t k = 0; k < user.size(); ++k) {
+    const auto info = user[k].parameter_info();
+    for (std::size_t li = 0; li < info.size(); ++li) {
+      auto& pe = out.parameters[static_cast<std::size_t>(off[k]) + li];
+      pe.name = names[static_cast<std::size_t>(off[k]) + li];
+      pe.unit = substitute_unit(info[li].unit, out.unit);
+      pe.value = out.theta(off[k] + static_cast<Eigen::Index>(li));
+      pe.at_bound = at_bound[static_cast<std::size_t>(off[k]) + li];
+      pe.se = pe.ci_low = pe.ci_high = kNaN;
+    }
+  }
+  if (in.opt.ci == Intervals::none) return;
+
+  // Covariance of ν̂ matching the Ω choice: bootstrap V when Ω came from it, otherwise the
+  // analytic V at θ̂ (MATHS 2.4), /eff for the robust WV (MATHS 4.8).
+  const double eff = in.wv.robust ? in.wv.efficiency : 1.0;
+  Eigen::MatrixXd V = in.V_boot;
+  if (V.size() == 0) {
+    if (in.wv.n >= 4) {
+      V = model_wv_covariance(in.fitted, in.wv.levels(), in.wv.n, in.first, in.last, eff);
+    } else {
+      V = diagonal_weights(in.wv, in.first, in.last).diagonal().cwiseInverse().asDiagonal();
+    }
+  }
+  out.wv_covariance = V;
+  Eigen::MatrixXd A;
+  in.fitted.wavelet_variance(in.taus, &A);
+  const auto sw = sandwich_covariance(A, in.omega, V);
+  Eigen::MatrixXd cov_c = sw.covariance;
+  if (sw.status != Status::ok) {
+    set_status(out, sw.status, "the sandwich covariance is not positive definite");
+  }
+  out.covariance.resize(p, p);
+  for (Eigen::Index i = 0; i < p; ++i) {
+    for (Eigen::Index j = 0; j < p; ++j) {
+      out.covariance(i, j) =
+          cov_c(pmap[static_cast<std::size_t>(i)], pmap[static_cast<std::size_t>(j)]);
+    }
+  }
+
+  // J-test (MATHS 4.5): minimum of the criterion with Ω = V̂⁻¹.
+  const int dof = static_cast<int>(L - p);
+  if (dof >= 1) {
+    const auto iw = inverse_weights(V);
+    if (iw.ok) {
+      double T;
+      if (in.opt.weights == Weights::bootstrap && in.V_boot.size() > 0) {
+        T = out.objective;
+      } else {
+        process::Model m(in.fitted);
+        optimise(m, in.taus, in.nu_hat, residual_matrix(iw.omega), in.opt.max_iterations);
+        T = std::min(weighted_objective(in.nu_hat, m.wavelet_variance(in.taus), iw.omega),
+                     weighted_objective(in.nu_hat, in.fitted.wavelet_variance(in.taus), iw.omega));
+      }
+      out.j_test.computed = true;
+      out.j_test.statistic = T;
+      out.j_test.dof = dof;
+      out.j_test.p_value = chi2_sf(T, dof);
+    }
+  }
+
+  // Asymptotic intervals, on the transformed scale for bounded parameters (MATHS 4.4).
+  for (Eigen::Index i = 0; i < p; ++i) {
+    auto& pe = out.parameters[static_cast<std::size_t>(i)];
+    std::size_t k = 0;
+    while (off[k + 1] <= i) ++k;
+    const auto d = user[k].domain(static_cast<std::size_t>(i - off[k]));
+    pe.se = std::sqrt(std::max(out.covariance(i, i), 0.0));
+    const double u = to_u(pe.value, d);
+    const double se_u = pe.se / std::abs(dv_du(pe.value, d));
+    pe.ci_low = from_u(u - z * se_u, d);
+    pe.ci_high = from_u(u + z * se_u, d);
+  }
+  // Engineering quantities: delta method (on the log scale when positive).
+  out.engineering.clear();
+  for (std::size_t k = 0; k < out.model.size(); ++k) {
+    const Eigen::Index nk = off[k + 1] - off[k];
+    const Eigen::MatrixXd Ck = out.covariance.block(off[k], off[k], nk, nk);
+    for (const auto& ev : out.model[k].engineering(out.unit)) {
+      EngineeringEstimate ee;
+      ee.component = k;
+      ee.name = ev.name;
+      ee.symbol = ev.symbol;
+      ee.unit = ev.unit;
+      ee.value = ev.value;
+      if (ev.gradient.size() == nk) {
+        ee.se = std::sqrt(std::max((ev.gradient * Ck * ev.gradient.transpose())(0, 0), 0.0));
+      } else {
+        ee.se = kNaN;
+      }
+      if (ev.value > 0) {
+        ee.ci_low = ev.value * std::exp(-z * ee.se / ev.value);
+        ee.ci_high = ev.value * std::exp(z * ee.se / ev.value);
+      } else {
+        ee.ci_low = ev.value - z * ee.se;
+        ee.ci_high = ev.value + z * ee.se;
+      }
+      out.engineering.push_back(std::move(ee));
+    }
+  }
+
+  if (in.opt.ci != Intervals::bootstrap) return;
+  // Parametric bootstrap percentile intervals (MATHS 4.4), Ω fixed at the final one.
+  const int B = in.opt.bootstrap_replicates;
+  const auto draws = parametric_bootstrap(
+      in.fitted, B, in.opt.seed, kStreamIntervals, in.wv.n, in.wv_opt, in.first, in.last, &in.R,
+      in.opt.max_iterations, in.opt.threads, in.opt.progress, "bootstrap");
+  std::vector<Eigen::VectorXd> thetas;
+  for (int b = 0; b < B; ++b) {
+    if (draws.ok[static_cast<std::size_t>(b)])
+      thetas.push_back(to_user(draws.theta.row(b).transpose()));
+  }
+  if (thetas.size() < 2) {
+    set_status(out, Status::numerical_failure, "fewer than 2 usable bootstrap replicates");
+    return;
+  }
+  if (static_cast<int>(thetas.size()) < B) {
+    out.message += (out.message.empty() ? "" : "; ") +
+                   std::to_string(B - static_cast<int>(thetas.size())) +
+                   " bootstrap replicates failed and were dropped";
+  }
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(thetas.size()), p);
+  for (std::size_t b = 0; b < thetas.size(); ++b)
+    X.row(static_cast<Eigen::Index>(b)) = thetas[b].transpose();
+  out.covariance = sample_covariance(X);
+  const double a2 = in.opt.alpha / 2;
+  for (Eigen::Index i = 0; i < p; ++i) {
+    std::vector<double> col(X.col(i).data(), X.col(i).data() + X.rows());
+    auto& pe = out.parameters[static_cast<std::size_t>(i)];
+    pe.se = std::sqrt(out.covariance(i, i));
+    pe.ci_low = percentile(col, a2);
+    pe.ci_high = percentile(col, 1 - a2);
+  }
+  // Engineering quantities from the draws.
+  std::vector<std::vector<double>> eng(out.engineering.size());
+  for (const auto& tb : thetas) {
+    process::Model m(out.model);
+    try {
+      m.set_values(tb);
+    } catch (const std::exception&) {
+      continue;
+    }
+    std::size_t e = 0;
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      for (const auto& ev : m[k].engineering(out.unit)) {
+        if (e < eng.size()) eng[e++].push_back(ev.value);
+      }
+    }
+  }
+  for (std::size_t e = 0; e < eng.size(); ++e) {
+    auto& ee = out.engineering[e];
+    const auto& v = eng[e];
+    if (v.size() < 2) continue;
+    double mean = 0, ss = 0;
+    for (double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    for (double x : v) ss += (x - mean) * (x - mean);
+    ee.se = std::sqrt(ss / static_cast<double>(v.size() - 1));
+    ee.ci_low = percentile(v, a2);
+    ee.ci_high = percentile(v, 1 - a2);
+  }
+}
+
+}  // namespace latent::gmwm::detail

@@ -1,0 +1,29 @@
+#pragma once
+// Inference part of gmwm::fit (internal): sandwich covariance, intervals, J-test, bootstrap
+// intervals, and the mapping from the canonical order back to the user's.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "latent/gmwm/fit.hpp"
+
+namespace latent::gmwm::detail {
+
+struct InferenceInput {
+  const process::Model& fitted;  // canonical order, fitted values
+  const process::Model& user;    // user's order (rate and constraints applied), values ignored
+  const std::vector<double>& taus;
+  const Eigen::VectorXd& nu_hat;
+  const Eigen::MatrixXd& omega;
+  const Eigen::MatrixXd& R;       // residual matrix of omega
+  const Eigen::MatrixXd& V_boot;  // bootstrap covariance of ν̂ (empty unless Weights::bootstrap)
+  const variance::WaveletVariance& wv;
+  const variance::WaveletVarianceOptions& wv_opt;
+  int first;
+  int last;
+  const Options& opt;
+};
+
+void infer(const InferenceInput& in, Fit& out);
+
+}  // namespace latent::gmwm::detail

@@ -1,0 +1,102 @@
+#include "optimiser.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <Eigen/Cholesky>
+
+namespace latent::gmwm::detail {
+namespace {
+
+// Residuals r(u) = R (ν̂ − ν(θ(u))); Jacobian −R (∂ν/∂θᵀ) diag(∂θ/∂u) (MATHS 4.1).
+class WvCost final : public ceres::CostFunction {
+ public:
+  WvCost(const process::Model& model, std::span<const double> taus, const Eigen::VectorXd& nu_hat,
+         const Eigen::MatrixXd& R)
+      : model_(model), taus_(taus), nu_hat_(nu_hat), R_(R) {
+    set_num_residuals(static_cast<int>(R.rows()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(model.parameter_count()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const auto p = static_cast<Eigen::Index>(model_.parameter_count());
+    const Eigen::Map<const Eigen::VectorXd> u(parameters[0], p);
+    if (!u.allFinite()) return false;
+    Eigen::MatrixXd A;
+    Eigen::VectorXd nu;
+    try {
+      model_.set_from_unconstrained(u);
+      nu = model_.wavelet_variance(taus_, jacobians && jacobians[0] ? &A : nullptr);
+    } catch (const std::exception&) {
+      return false;  // a value outside its domain (overflow of a transform): infeasible step
+    }
+    if (!nu.allFinite()) return false;
+    const auto m = R_.rows();
+    Eigen::Map<Eigen::VectorXd> r(residuals, m);
+    r = R_ * (nu_hat_ - nu);
+    if (jacobians && jacobians[0]) {
+      const Eigen::VectorXd dv = model_.d_values_d_unconstrained();
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jr(
+          jacobians[0], m, p);
+      Jr = -R_ * (A * dv.asDiagonal());
+      if (!Jr.allFinite()) return false;
+    }
+    return true;
+  }
+
+ private:
+  mutable process::Model model_;
+  std::span<const double> taus_;
+  const Eigen::VectorXd& nu_hat_;
+  const Eigen::MatrixXd& R_;
+};
+
+}  // namespace
+
+Eigen::MatrixXd residual_matrix(const Eigen::MatrixXd& omega) {
+  Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (omega + omega.transpose()));
+  // Ω = L Lᵀ ⇒ R = Lᵀ gives RᵀR = Ω.
+  return llt.matrixU();
+}
+
+OptimiseResult optimise(process::Model& model, std::span<const double> taus,
+                        const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R,
+                        int max_iterations) {
+  OptimiseResult out;
+  Eigen::VectorXd u = model.to_unconstrained();
+  std::vector<double> x(u.data(), u.data() + u.size());
+  ceres::Problem::Options popt;
+  popt.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(popt);
+  problem.AddResidualBlock(new WvCost(model, taus, nu_hat, R), nullptr, x.data());
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  // Few residuals and parameters: tight tolerances are cheap and let the closed-form check (MATHS
+  // 4.9) agree to 1e-8.
+  so.function_tolerance = 1e-15;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-13;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.iterations = static_cast<int>(summary.iterations.size());
+  out.termination = summary.message;
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.usable = summary.termination_type != ceres::FAILURE && std::isfinite(summary.final_cost);
+  const Eigen::Map<const Eigen::VectorXd> best(x.data(), u.size());
+  try {
+    model.set_from_unconstrained(best);
+  } catch (const std::exception&) {
+    model.set_from_unconstrained(u);
+    out.usable = false;
+  }
+  out.objective = 2.0 * summary.final_cost;  // Ceres minimises ½‖r‖²
+  return out;
+}
+
+}  // namespace latent::gmwm::detail

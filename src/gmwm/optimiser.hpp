@@ -1,0 +1,29 @@
+#pragma once
+// Ceres least-squares solve of the GMWM criterion on unconstrained parameters (internal).
+#include <span>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "latent/process/model.hpp"
+
+namespace latent::gmwm::detail {
+
+struct OptimiseResult {
+  double objective = 0.0;  // rᵀr at the end, r = R (ν̂ − ν(θ))
+  int iterations = 0;
+  bool converged = false;
+  bool usable = true;  // false if Ceres failed outright (e.g. every step infeasible)
+  std::string termination;
+};
+
+// Minimises ‖R (ν̂ − ν(θ))‖² over the model's unconstrained parameters, starting at the model's
+// values; on return the model holds the best values found. R is the residual matrix (Ω = RᵀR).
+OptimiseResult optimise(process::Model& model, std::span<const double> taus,
+                        const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R,
+                        int max_iterations);
+
+// R with RᵀR = Ω (upper Cholesky factor).
+Eigen::MatrixXd residual_matrix(const Eigen::MatrixXd& omega);
+
+}  // namespace latent::gmwm::detail

@@ -1,0 +1,164 @@
+#include "latent/gmwm/wv_covariance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "latent/core/error.hpp"
+
+namespace latent::gmwm {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double param(const process::Process& p, const char* name) {
+  const auto info = p.parameter_info();
+  for (std::size_t i = 0; i < info.size(); ++i) {
+    if (info[i].name == name) return p.values()(static_cast<Eigen::Index>(i));
+  }
+  throw InvalidArgument(std::string("increment_spectrum: process ") + std::string(p.code()) +
+                        " has no parameter " + name);
+}
+
+// |1 − e^{−iω}|² = 4 sin²(πf): differencing.
+double diff2(double f) {
+  const double s = std::sin(kPi * f);
+  return 4 * s * s;
+}
+
+double component_spectrum(const process::Process& p, double f) {
+  const std::string code(p.code());
+  const double w = 2 * kPi * f;
+  if (code == "WN") return param(p, "sigma2") * diff2(f);
+  if (code == "QN") {
+    const double d = diff2(f);  // X = MA(1), θ = −1, innovation variance Q² (MATHS 1)
+    return param(p, "q2") * d * d;
+  }
+  if (code == "RW") return param(p, "gamma2");
+  if (code == "DR") return 0.0;  // ΔX = ω: no variance, only a mean (handled separately)
+  if (code == "AR1" || code == "GM") {
+    double phi, s2;
+    if (code == "AR1") {
+      phi = param(p, "phi");
+      s2 = param(p, "sigma2");
+    } else {
+      phi = std::exp(-param(p, "beta") / p.rate_hz());  // MATHS 1 (GM ↔ AR1)
+      s2 = param(p, "sigma2_gm") * (1 - phi * phi);
+    }
+    return diff2(f) * s2 / (1 - 2 * phi * std::cos(w) + phi * phi);
+  }
+  if (code == "MA1") {
+    const double th = param(p, "theta");
+    return diff2(f) * param(p, "sigma2") * (1 + 2 * th * std::cos(w) + th * th);
+  }
+  if (code == "ARMA11") {
+    const double phi = param(p, "phi"), th = param(p, "theta");
+    return diff2(f) * param(p, "sigma2") * (1 + 2 * th * std::cos(w) + th * th) /
+           (1 - 2 * phi * std::cos(w) + phi * phi);
+  }
+  // Generic: S_D(f) = γ_D(0) + 2 Σ γ_D(h) cos(2πfh), truncated where γ_D is negligible.
+  const double g0 = p.increment_autocovariance(0);
+  double s = g0;
+  for (std::int64_t h = 1; h < 100000; ++h) {
+    const double g = p.increment_autocovariance(h);
+    s += 2 * g * std::cos(w * static_cast<double>(h));
+    if (std::abs(g) < 1e-14 * std::abs(g0) && h > 8) break;
+  }
+  return std::max(s, 0.0);
+}
+
+// 8-point Gauss–Legendre on [−1, 1].
+constexpr double kGLx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                            -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                            0.7966664774136267,  0.9602898564975363};
+constexpr double kGLw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                            0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                            0.2223810344533745, 0.1012285362903763};
+
+}  // namespace
+
+double increment_spectrum(const process::Model& model, double f) {
+  double s = 0;
+  for (std::size_t k = 0; k < model.size(); ++k) s += component_spectrum(model[k], f);
+  return s;
+}
+
+Eigen::MatrixXd wv_covariance_spectral(const process::Model& model, int levels, std::int64_t n) {
+  const int J = levels;
+  Eigen::VectorXd tau(J), m(J), M(J);
+  for (int j = 0; j < J; ++j) {
+    tau(j) = std::exp2(j + 1);
+    m(j) = tau(j) / 2;
+    M(j) = static_cast<double>(n) - tau(j) + 1;
+  }
+  // Where f·m_j > K the level's sin⁴ oscillates faster than the panels resolve: use averages.
+  constexpr double K = 4.0;
+  constexpr int kPanelsPerOctave = 64;
+  // Period averages of sin⁴(x)·sin⁴(2^d x): d = 0: 35/128, d = 1: 7/64, d ≥ 2: (3/8)² (Fourier
+  // series of sin⁴ = 3/8 − cos 2x/2 + cos 4x/8).
+  auto pair_mean = [](int d) { return d == 0 ? 35.0 / 128 : d == 1 ? 7.0 / 64 : 9.0 / 64; };
+  Eigen::MatrixXd I = Eigen::MatrixXd::Zero(J, J);
+  Eigen::VectorXd A(J), Abar(J);
+  auto add_node = [&](double f, double wgt) {
+    const double s = std::sin(kPi * f);
+    const double s4 = s * s * s * s;
+    const double SD = increment_spectrum(model, f);
+    const double w2 = wgt * SD * SD;
+    for (int j = 0; j < J; ++j) {
+      const double sj = std::sin(kPi * f * m(j));
+      const double t2 = tau(j) * tau(j);
+      // Small f: sin⁴(πfm)/sin⁴(πf) → m⁴ (limit, avoids 0/0).
+      A(j) = s4 > 1e-300 ? sj * sj * sj * sj / (t2 * s4) : std::pow(m(j), 4) / t2;
+      Abar(j) = s4 > 1e-300 ? 0.375 / (t2 * s4) : A(j);
+    }
+    for (int j = 0; j < J; ++j) {
+      const bool fast_j = f * m(j) > K;
+      for (int k = j; k < J; ++k) {  // k coarser (m_k ≥ m_j)
+        const bool fast_k = f * m(k) > K;
+        const int d = k - j;
+        double v;
+        if (!fast_k) {
+          v = A(j) * A(k);
+        } else if (fast_j) {
+          v = pair_mean(d) / (0.375 * 0.375) * Abar(j) * Abar(k);
+        } else if (d >= 4) {
+          v = A(j) * Abar(k);  // coarse oscillation 16× faster than the fine one: separable
+        } else {
+          v = A(j) * A(k);  // resolved: f < K·2^d/m_k, panels are ≤ 0.35/m_k wide
+        }
+        I(j, k) += w2 * v;
+      }
+    }
+  };
+  // Panels: [0, f0] then log-spaced octaves up to ½.
+  const double f0 = 1.0 / (64.0 * tau(J - 1));
+  auto panel = [&](double a, double b) {
+    const double c = 0.5 * (a + b), h = 0.5 * (b - a);
+    for (int i = 0; i < 8; ++i) add_node(c + h * kGLx[i], h * kGLw[i]);
+  };
+  panel(0.0, f0);
+  const double ratio = std::exp2(1.0 / kPanelsPerOctave);
+  for (double a = f0; a < 0.5;) {
+    const double b = std::min(a * ratio, 0.5);
+    panel(a, b);
+    a = b;
+  }
+  const double S0 = increment_spectrum(model, 0.0);
+  const double omega = model.increment_mean();
+  Eigen::MatrixXd V(J, J);
+  for (int j = 0; j < J; ++j) {
+    for (int k = j; k < J; ++k) {
+      const double Mx = std::max(M(j), M(k));
+      // ∫_{−½}^{½} = 2 ∫_0^{½} (even integrand).
+      double v = 2.0 / Mx * 2.0 * I(j, k);
+      // Drift: E[W_j] = ω Σg = ω τ_j/4; G_j(0) = τ_j/4.
+      const double mu_j = omega * tau(j) / 4, mu_k = omega * tau(k) / 4;
+      v += 4 * mu_j * mu_k * (tau(j) / 4) * (tau(k) / 4) * S0 / Mx;
+      V(j, k) = V(k, j) = v;
+    }
+  }
+  return V;
+}
+
+}  // namespace latent::gmwm

@@ -1,0 +1,252 @@
+// GMWM estimator (MATHS 4): determinism, order independence, quality of the optimum, closed form,
+// gradients, statuses and bad input. Series are short (≤ 2^16) so the suite stays fast in Debug.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "latent/core/error.hpp"
+#include "latent/gmwm/closed_form.hpp"
+#include "latent/gmwm/fit.hpp"
+#include "latent/gmwm/objective.hpp"
+#include "latent/process/model.hpp"
+
+namespace {
+
+using latent::InvalidArgument;
+using latent::gmwm::Options;
+using latent::process::Model;
+
+std::vector<double> simulate(const std::string& text, std::size_t n, std::uint64_t seed) {
+  const Model m = Model::parse(text);
+  std::vector<double> x(n);
+  m.simulate(seed, x);
+  return x;
+}
+
+std::map<std::string, double> by_name(const latent::gmwm::Fit& f) {
+  std::map<std::string, double> out;
+  for (const auto& p : f.parameters) out[p.name] = p.value;
+  return out;
+}
+
+TEST(GmwmFit, DeterministicAndIndependentOfComponentOrder) {
+  const auto x = simulate("WN(sigma2=1)+GM(beta=0.05,sigma2_gm=0.5)+RW(gamma2=1e-5)", 1 << 15, 7);
+  const auto a = latent::gmwm::fit(x, Model::parse("WN+GM+RW"), {}, 1.0);
+  const auto b = latent::gmwm::fit(x, Model::parse("RW+WN+GM"), {}, 1.0);
+  const auto c = latent::gmwm::fit(x, Model::parse("WN+GM+RW"), {}, 1.0);
+  EXPECT_EQ(a.objective, b.objective);  // same canonical problem ⇒ bit-identical
+  EXPECT_EQ(a.objective, c.objective);
+  const auto na = by_name(a), nb = by_name(b);
+  ASSERT_EQ(na.size(), 4u);  // WN σ², GM β and σ²_gm, RW γ²
+  for (const auto& [name, v] : na) {
+    ASSERT_TRUE(nb.count(name)) << name;
+    EXPECT_EQ(v, nb.at(name)) << name;
+  }
+  // The output keeps the user's order.
+  EXPECT_EQ(b.model[0].code(), "RW");
+  EXPECT_EQ(b.model[1].code(), "WN");
+}
+
+TEST(GmwmFit, SeveralGaussMarkovAreLabelledByCorrelation) {
+  const auto x =
+      simulate("WN(sigma2=1)+AR1(phi=0.5,sigma2=0.5)+AR1(phi=0.995,sigma2=1e-3)", 1 << 15, 8);
+  const auto f = latent::gmwm::fit(x, Model::parse("2*AR1+WN"), {}, 1.0);
+  // MATHS 1: several AR1 are ordered by φ (the first in the text gets the smaller φ).
+  EXPECT_LT(f.model[0].values()(0), f.model[1].values()(0));
+}
+
+// Objective reached from the automatic start ≤ objective reached from the true parameters.
+struct TruthCase {
+  const char* truth;
+  const char* model;
+  std::size_t n;
+  std::uint64_t seed;
+};
+
+TEST(GmwmFit, AutomaticStartIsAtLeastAsGoodAsTruthStart) {
+  const TruthCase cases[] = {
+      {"WN(sigma2=1)+AR1(phi=0.99,sigma2=0.01)", "WN+AR1", 1 << 16, 1},
+      {"WN(sigma2=1)+RW(gamma2=1e-4)+AR1(phi=0.9,sigma2=0.05)", "WN+RW+AR1", 1 << 16, 2},
+      {"QN(q2=2)+WN(sigma2=1)+RW(gamma2=1e-4)+DR(omega=1e-4)", "QN+WN+RW+DR", 1 << 16, 3},
+      {"DR(omega=5e-5)+WN(sigma2=1)+AR1(phi=0.6,sigma2=0.1)", "DR+WN+AR1", 1 << 16, 4},
+      {"WN(sigma2=1)+GM(beta=0.2,sigma2_gm=0.3)+GM(beta=0.002,sigma2_gm=0.1)", "WN+2*GM", 1 << 16,
+       5},
+  };
+  for (const auto& c : cases) {
+    const auto x = simulate(c.truth, c.n, c.seed);
+    for (auto w : {latent::gmwm::Weights::diagonal, latent::gmwm::Weights::optimal}) {
+      Options opt;
+      opt.weights = w;
+      opt.ci = latent::gmwm::Intervals::none;
+      const auto automatic = latent::gmwm::fit(x, Model::parse(c.model), opt, 1.0);
+      opt.use_start = true;
+      Model truth = Model::parse(c.truth);
+      const auto from_truth = latent::gmwm::fit(x, truth, opt, 1.0);
+      // Both minimise the same criterion; 1e-9 relative is the optimiser's stopping tolerance
+      // (function_tolerance 1e-15 per step, accumulated), not a statistical allowance.
+      EXPECT_LE(automatic.objective, from_truth.objective * (1 + 1e-9) + 1e-300)
+          << c.model << " weights " << latent::gmwm::to_string(w);
+    }
+  }
+}
+
+TEST(GmwmFit, ClosedFormAgreesWithIterativeFitForLinearModels) {
+  const auto x = simulate("WN(sigma2=1)+QN(q2=0.5)+RW(gamma2=1e-4)", 1 << 16, 21);
+  Options opt;
+  opt.ci = latent::gmwm::Intervals::none;
+  const Model model = Model::parse("WN+QN+RW");
+  const auto f = latent::gmwm::fit(x, model, opt, 1.0);
+  ASSERT_EQ(f.status, latent::Status::ok) << f.message;
+  std::vector<double> taus(f.wv.scales.data(), f.wv.scales.data() + f.wv.scales.size());
+  const auto cf = latent::gmwm::closed_form_linear(model, taus, f.wv.variance, f.omega);
+  ASSERT_EQ(cf.status, latent::Status::ok) << cf.message;
+  for (Eigen::Index i = 0; i < f.theta.size(); ++i) {
+    // Brief: closed form and iterative fit agree to 1e-8 relative (MATHS 4.9).
+    EXPECT_NEAR(f.theta(i), cf.theta(i), 1e-8 * std::abs(cf.theta(i))) << i;
+  }
+}
+
+TEST(GmwmObjective, GradientMatchesFiniteDifferences) {
+  const auto x = simulate("WN(sigma2=1)+AR1(phi=0.9,sigma2=0.1)+RW(gamma2=1e-5)", 1 << 14, 31);
+  const auto f = latent::gmwm::fit(x, Model::parse("WN+AR1+RW"), {}, 1.0);
+  std::vector<double> taus(f.wv.scales.data(), f.wv.scales.data() + f.wv.scales.size());
+  // Evaluate away from the optimum so the gradient is not ≈ 0.
+  Model m = Model::parse("WN(sigma2=0.8)+AR1(phi=0.8,sigma2=0.2)+RW(gamma2=3e-5)");
+  Eigen::VectorXd g;
+  const double f0 = latent::gmwm::objective(m, taus, f.wv.variance, f.omega, &g);
+  const Eigen::VectorXd theta = m.values();
+  for (Eigen::Index i = 0; i < theta.size(); ++i) {
+    const double h = 1e-6 * std::abs(theta(i));
+    Eigen::VectorXd tp = theta, tm = theta;
+    tp(i) += h;
+    tm(i) -= h;
+    m.set_values(tp);
+    const double fp = latent::gmwm::objective(m, taus, f.wv.variance, f.omega);
+    m.set_values(tm);
+    const double fm = latent::gmwm::objective(m, taus, f.wv.variance, f.omega);
+    const double fd = (fp - fm) / (2 * h);
+    // Central differences: truncation O(h²) and rounding ≈ 1e-16·f0/h; 1e-5 relative covers both.
+    EXPECT_NEAR(g(i), fd, 1e-5 * std::abs(fd) + 1e-12 * f0) << i;
+  }
+}
+
+TEST(GmwmFit, ResultIsCompleteAndIntervalsAreTwoSided) {
+  const auto x = simulate("WN(sigma2=1)+AR1(phi=0.95,sigma2=0.02)", 1 << 15, 41);
+  Options opt;
+  opt.weights = latent::gmwm::Weights::optimal;
+  const auto f = latent::gmwm::fit(x, Model::parse("WN+AR1"), opt, 100.0);
+  EXPECT_EQ(f.status, latent::Status::ok) << f.message;
+  ASSERT_EQ(f.parameters.size(), 3u);
+  EXPECT_EQ(f.covariance.rows(), 3);
+  EXPECT_EQ(f.fitted_wv.size(), f.wv.levels());
+  EXPECT_EQ(f.fitted_wv_components.cols(), 2);
+  EXPECT_TRUE(f.j_test.computed);
+  EXPECT_EQ(f.j_test.dof, f.wv.levels() - 3);
+  EXPECT_GE(f.j_test.p_value, 0.0);
+  EXPECT_LE(f.j_test.p_value, 1.0);
+  EXPECT_EQ(f.omega_kind, latent::gmwm::Weights::optimal);
+  EXPECT_DOUBLE_EQ(f.rate_hz, 100.0);
+  const double z = 1.959963984540054;  // Φ⁻¹(0.975): two-sided 95 % (MATHS 9)
+  for (const auto& p : f.parameters) {
+    EXPECT_LT(p.ci_low, p.value) << p.name;
+    EXPECT_GT(p.ci_high, p.value) << p.name;
+    EXPECT_GT(p.se, 0.0) << p.name;
+  }
+  // WN σ² is positive: interval on the log scale, log-symmetric with half-width z·SE/σ².
+  const auto& wn = f.parameters[0];
+  EXPECT_NEAR(std::log(wn.ci_high / wn.value), z * wn.se / wn.value, 1e-12);
+  EXPECT_NEAR(std::log(wn.value / wn.ci_low), z * wn.se / wn.value, 1e-12);
+  EXPECT_FALSE(f.engineering.empty());
+  // Fitted WV is the sum of the component WVs.
+  for (Eigen::Index j = 0; j < f.fitted_wv.size(); ++j) {
+    EXPECT_NEAR(f.fitted_wv(j), f.fitted_wv_components.row(j).sum(), 1e-12 * f.fitted_wv(j));
+  }
+}
+
+TEST(GmwmFit, UnneededComponentIsReportedAtBound) {
+  const auto x = simulate("WN(sigma2=1)", 1 << 14, 51);
+  const auto f = latent::gmwm::fit(x, Model::parse("WN+DR+RW"), {}, 1.0);
+  EXPECT_NE(f.status, latent::Status::ok);
+  EXPECT_FALSE(f.message.empty());
+}
+
+TEST(GmwmFit, BootstrapIsIdenticalForAnyThreadCount) {
+  const auto x = simulate("WN(sigma2=1)+RW(gamma2=1e-4)", 1 << 12, 61);
+  Options opt;
+  opt.ci = latent::gmwm::Intervals::bootstrap;
+  opt.bootstrap_replicates = 16;
+  opt.seed = 99;
+  opt.threads = 1;
+  const auto a = latent::gmwm::fit(x, Model::parse("WN+RW"), opt, 1.0);
+  opt.threads = 2;
+  const auto b = latent::gmwm::fit(x, Model::parse("WN+RW"), opt, 1.0);
+  ASSERT_EQ(a.parameters.size(), b.parameters.size());
+  for (std::size_t i = 0; i < a.parameters.size(); ++i) {
+    EXPECT_EQ(a.parameters[i].ci_low, b.parameters[i].ci_low);
+    EXPECT_EQ(a.parameters[i].ci_high, b.parameters[i].ci_high);
+    EXPECT_LT(a.parameters[i].ci_low, a.parameters[i].ci_high);
+  }
+  opt.weights = latent::gmwm::Weights::bootstrap;
+  const auto c = latent::gmwm::fit(x, Model::parse("WN+RW"), opt, 1.0);
+  EXPECT_EQ(c.omega_kind, latent::gmwm::Weights::bootstrap);
+  EXPECT_TRUE(c.omega.allFinite());
+}
+
+TEST(GmwmFit, RobustResistsOutliers) {
+  const std::string truth = "WN(sigma2=1)+AR1(phi=0.99,sigma2=0.01)";
+  auto x = simulate(truth, 1 << 15, 71);
+  // 1 % of samples replaced by gross errors (±30σ), deterministic positions.
+  for (std::size_t i = 50; i < x.size(); i += 100) x[i] += (i % 200 == 50 ? 30.0 : -30.0);
+  Options opt;
+  const auto classical = latent::gmwm::fit(x, Model::parse("WN+AR1"), opt, 1.0);
+  opt.robust = true;
+  const auto robust = latent::gmwm::fit(x, Model::parse("WN+AR1"), opt, 1.0);
+  EXPECT_TRUE(robust.wv.robust);
+  // WN σ² = 1: the outliers add 0.01·900 = 9 to the classical variance at the small scales.
+  const double wn_c = classical.theta(0), wn_r = robust.theta(0);
+  EXPECT_GT(std::abs(wn_c - 1.0), 1.0);
+  EXPECT_LT(std::abs(wn_r - 1.0), 0.5 * std::abs(wn_c - 1.0));
+}
+
+TEST(GmwmFit, BadInputThrowsWithClearMessage) {
+  const auto x = simulate("WN(sigma2=1)", 1 << 10, 81);
+  // Two WN: not identifiable (MATHS 1).
+  EXPECT_THROW(latent::gmwm::fit(x, Model::parse("WN+WN"), {}, 1.0), InvalidArgument);
+  EXPECT_THROW(Model::parse("WN+FOO"), InvalidArgument);  // unknown process
+  // More parameters than levels: N = 32 gives J = 4 levels; WN+QN+RW+DR+AR1 has 6 parameters.
+  std::vector<double> shortx(x.begin(), x.begin() + 32);
+  try {
+    latent::gmwm::fit(shortx, Model::parse("WN+QN+RW+DR+AR1"), {}, 1.0);
+    ADD_FAILURE() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("parameters"), std::string::npos) << e.what();
+  }
+  std::vector<double> tiny(x.begin(), x.begin() + 3);
+  EXPECT_THROW(latent::gmwm::fit(tiny, Model::parse("WN"), {}, 1.0), InvalidArgument);
+  std::vector<double> constant(1000, 2.5);
+  try {
+    latent::gmwm::fit(constant, Model::parse("WN"), {}, 1.0);
+    ADD_FAILURE() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("constant"), std::string::npos) << e.what();
+  }
+  auto with_nan = x;
+  with_nan[17] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(latent::gmwm::fit(with_nan, Model::parse("WN"), {}, 1.0), InvalidArgument);
+  Options bad;
+  bad.alpha = 1.5;
+  EXPECT_THROW(latent::gmwm::fit(x, Model::parse("WN"), bad, 1.0), InvalidArgument);
+  Options nostart;
+  nostart.use_start = true;
+  EXPECT_THROW(latent::gmwm::fit(x, Model::parse("WN"), nostart, 1.0), InvalidArgument);
+  Options user;
+  user.weights = latent::gmwm::Weights::user;  // omega missing
+  EXPECT_THROW(latent::gmwm::fit(x, Model::parse("WN"), user, 1.0), InvalidArgument);
+  EXPECT_THROW(latent::gmwm::fit(x, Model::parse("WN"), {}, 0.0), InvalidArgument);  // rate
+}
+
+}  // namespace

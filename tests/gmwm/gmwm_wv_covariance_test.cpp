@@ -1,0 +1,66 @@
+// The spectral covariance of the WV vector (wv_covariance.hpp) against the time-domain definition
+// (MATHS 2.4): Cov(ν̂_j, ν̂_k) ≈ 2/max(M_j, M_k) Σ_h γ_{W_jW_k}(h)², with W_j = Σ_a g^j_a ΔX_{t−a}.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "latent/gmwm/wv_covariance.hpp"
+#include "latent/process/model.hpp"
+
+namespace {
+
+// Triangle filter of level j acting on the increments (MATHS 2.1 rewritten for ΔX).
+std::vector<double> increment_filter(int j) {
+  const int m = 1 << (j - 1), tau = 2 * m;
+  std::vector<double> g(static_cast<std::size_t>(tau - 1));
+  for (int a = 0; a < tau - 1; ++a)
+    g[static_cast<std::size_t>(a)] = (a < m ? a + 1 : tau - 1 - a) / double(tau);
+  return g;
+}
+
+Eigen::MatrixXd time_domain(const latent::process::Model& model, int J, std::int64_t n,
+                            int max_corr) {
+  Eigen::MatrixXd V(J, J);
+  for (int j = 1; j <= J; ++j) {
+    for (int k = j; k <= J; ++k) {
+      const auto gj = increment_filter(j), gk = increment_filter(k);
+      const int H = static_cast<int>(gj.size() + gk.size()) + max_corr;
+      double s = 0;
+      for (int h = -H; h <= H; ++h) {
+        double c = 0;  // γ_{W_jW_k}(h) = Σ_a Σ_b g_a g_b γ_D(h + a − b)
+        for (std::size_t a = 0; a < gj.size(); ++a)
+          for (std::size_t b = 0; b < gk.size(); ++b)
+            c += gj[a] * gk[b] *
+                 model.increment_autocovariance(
+                     std::abs(h + static_cast<int>(a) - static_cast<int>(b)));
+        s += c * c;
+      }
+      const double Mx = static_cast<double>(n) - std::exp2(j) + 1;
+      V(j - 1, k - 1) = V(k - 1, j - 1) = 2.0 / Mx * s;
+    }
+  }
+  return V;
+}
+
+TEST(GmwmWvCovariance, SpectralMatchesTimeDomain) {
+  const int J = 5;  // filters up to 31 taps keep the direct sums cheap in Debug
+  const std::int64_t n = 100000;
+  for (const char* text : {"WN(sigma2=1)", "WN(sigma2=1)+AR1(phi=0.7,sigma2=0.2)",
+                           "QN(q2=0.3)+RW(gamma2=0.01)", "WN(sigma2=2)+GM(beta=0.5,sigma2_gm=1)"}) {
+    const auto model = latent::process::Model::parse(text);
+    const Eigen::MatrixXd Vs = latent::gmwm::wv_covariance_spectral(model, J, n);
+    const Eigen::MatrixXd Vt =
+        time_domain(model, J, n, 80);  // φ^80 < 1e-12 for φ ≤ 0.7 (GM: φ = e^-0.5)
+    for (int j = 0; j < J; ++j)
+      for (int k = 0; k < J; ++k)
+        // The spectral form replaces sin⁴ by period averages where it oscillates faster than the
+        // panels resolve (wv_covariance.hpp); by design that costs ~1e-5 of the diagonal scale
+        // (measured ≤ 1.6e-5 at J = 6). 5e-5 checks that design accuracy; Ω and standard errors
+        // need far less (SEs are themselves estimated to ~1/√N).
+        EXPECT_NEAR(Vs(j, k), Vt(j, k), 5e-5 * std::sqrt(Vt(j, j) * Vt(k, k)))
+            << text << " j=" << j + 1 << " k=" << k + 1;
+  }
+}
+
+}  // namespace
