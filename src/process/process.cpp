@@ -219,9 +219,9 @@ void Process::require_values(std::string_view what) const {
 }
 
 void Process::require_scale(double tau) const {
-  if (!(std::isfinite(tau) && tau >= 1.0)) {
+  if (!(std::isfinite(tau) && tau >= 2.0)) {
     throw InvalidArgument(std::string(code()) + " wavelet_variance: scale tau = " +
-                          detail::format_double(tau) + "; expected a finite tau >= 1 (samples)");
+                          detail::format_double(tau) + "; expected a finite tau >= 2 (samples)");
   }
 }
 

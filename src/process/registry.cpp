@@ -16,9 +16,16 @@ struct Entry {
 };
 
 constexpr Entry kRegistry[] = {
-    {"WN", detail::make_white_noise}, {"QN", detail::make_quantisation_noise},
-    {"RW", detail::make_random_walk}, {"DR", detail::make_drift},
-    {"AR1", detail::make_ar1},        {"GM", detail::make_gauss_markov},
+    {"WN", detail::make_white_noise},
+    {"QN", detail::make_quantisation_noise},
+    {"RW", detail::make_random_walk},
+    {"DR", detail::make_drift},
+    {"AR1", detail::make_ar1},
+    {"GM", detail::make_gauss_markov},
+    {"MA1", detail::make_ma1},
+    {"ARMA11", detail::make_arma11},
+    {"RC", detail::make_random_constant},
+    {"BI", detail::make_bias_instability},
 };
 
 bool iequal(std::string_view a, std::string_view b) {

@@ -47,6 +47,14 @@ TEST(WaveletVariance, Maths10Values) {
        {6.3e-01, 1.575e-01, 3.9375e-02, 9.84375e-03, 2.4609375e-03, 6.15234375e-04,
         1.5380859375e-04, 3.8452148438e-05}},
       {"DR", {-2.3}, {1.3225, 5.29, 21.16, 84.64, 338.56, 1354.24, 5416.96, 21667.84}},
+      {"MA1",
+       {0.3, 1.0},
+       {3.95e-01, 3.10e-01, 1.83125e-01, 9.859375e-02, 5.10546875e-02, 2.5966796875e-02,
+        1.3093261719e-02, 6.5740966797e-03}},
+      {"ARMA11",
+       {0.3, 0.1, 1.0},
+       {3.6153846154e-01, 3.1150000000e-01, 2.2298453750e-01, 1.3268298882e-01, 7.1754457308e-02,
+        3.7230706156e-02, 1.8953722457e-02, 9.5614535735e-03}},
   };
   for (const auto& c : cases) {
     auto p = make(c.code, c.values);
@@ -118,6 +126,16 @@ std::vector<Point> all_points() {
       {"GM", {6.9314718055994530942, 0.1333333333}, 10.0},
       {"GM", {0.01, 1e-6}, 100.0},
       {"GM", {50.0, 3.0}, 10.0},
+      {"MA1", {0.3, 1.0}},
+      {"MA1", {-0.8, 0.2}},
+      {"ARMA11", {0.3, 0.1, 1.0}},
+      {"ARMA11", {0.9, -0.4, 0.5}},  // stable (decomposed) form
+      {"ARMA11", {0.999, 0.2, 1e-3}},
+      {"ARMA11", {-0.6, 0.5, 2.0}},
+      {"ARMA11", {0.7, -0.7, 1.0}},  // θ = −φ: white noise
+      {"RC", {0.5}},
+      {"BI", {1e-3, 0.01}, 100.0},
+      {"BI", {2.0, 1.0}, 10.0},
   };
 }
 
@@ -132,7 +150,10 @@ TEST(WaveletVariance, GradientMatchesCentralDifferences) {
   for (const auto& pt : all_points()) {
     auto p = make(pt.code, pt.values, pt.rate);
     for (double tau : kTausWide) {
-      if (pt.code == "AR1" && pt.values[0] < 0 && std::fmod(tau, 2.0) != 0) continue;
+      if ((pt.code == "AR1" || pt.code == "ARMA11") && pt.values[0] < 0 &&
+          std::fmod(tau, 2.0) != 0) {
+        continue;  // φ^{τ/2} is not real
+      }
       std::vector<double> J(p->size());
       const double nu = p->wavelet_variance(tau, J);
       const Eigen::VectorXd d = p->d_values_d_unconstrained();
@@ -171,6 +192,7 @@ TEST(AllanVariance, EqualsTwiceWaveletVarianceAtDoubleScale) {
   for (const auto& pt : all_points()) {
     auto p = make(pt.code, pt.values, pt.rate);
     for (double n : {1.0, 2.0, 4.0, 8.0, 64.0, 1024.0, 65536.0}) {
+      if (pt.code == "RC") continue;  // AV ≡ 0: relative error undefined, checked below
       std::vector<double> Ja(p->size()), Jw(p->size());
       const double av = p->allan_variance(n, Ja);
       const double wv = p->wavelet_variance(2.0 * n, Jw);
@@ -233,6 +255,9 @@ TEST(WaveletVariance, BadScaleAndMissingValues) {
   EXPECT_THROW(q->wavelet_variance(2.0), InvalidArgument);
   auto neg = make("AR1", {-0.5, 1.0});
   EXPECT_THROW(neg->wavelet_variance(3.0), InvalidArgument);  // φ^{1.5} is not real
+  EXPECT_THROW(make("ARMA11", {-0.5, 0.1, 1.0})->wavelet_variance(3.0), InvalidArgument);
+  EXPECT_THROW(p->wavelet_variance(1.0), InvalidArgument);  // Haar needs τ ≥ 2
+  EXPECT_EQ(make("RC", {1.0})->allan_variance(4.0), 0.0);
   std::vector<double> wrong(3);
   EXPECT_THROW(p->wavelet_variance(2.0, wrong), InvalidArgument);
 }

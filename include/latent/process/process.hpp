@@ -136,7 +136,7 @@ class Process {
   Process& operator=(const Process&) = default;
   // Hook for extra checks beyond the domain (e.g. none by default).
   virtual void validate(const Eigen::VectorXd& /*v*/) const {}
-  // Throws InvalidArgument unless τ is finite and ≥ 1 (names the process and the value).
+  // Throws InvalidArgument unless τ is finite and ≥ 2 (names the process and the value).
   void require_scale(double tau) const;
   // Throws InvalidArgument unless J is empty or has size() elements.
   void require_jacobian(std::span<double> J) const;
