@@ -35,8 +35,10 @@ real sw(real t, int alpha) {
   return 0;
 }
 
-// Filter of the phase by the (unit-area) moving average of width 1/F in stride units.
+// Filter of the phase by the (unit-area) moving average of width 1/F in stride units; F = 0
+// stands for F = ∞ (the unmodified variance at large m), whose limit is sw(t, α + 2).
 real sx(real t, real F, int alpha) {
+  if (F == 0) return sw(t, alpha + 2);
   const real h = 1 / F;
   return F * F * (2 * sw(t, alpha) - sw(t - h, alpha) - sw(t + h, alpha));
 }
@@ -55,6 +57,32 @@ real sz(real t, real F, int alpha, int d) {
   return 0;
 }
 
+// ∫ sz(t)² dt and ∫ |t| sz(t)² dt over the support |t| ≤ d + 1, by 24-point Gauss–Legendre on
+// each quarter-unit interval (the pieces are polynomials, or carry integrable logarithms).
+void sz_moments(real F, int alpha, int d, real& a0, real& a1) {
+  static const double xg[12] = {0.0640568928626056, 0.1911188674736163, 0.3150426796961634,
+                                0.4337935076260451, 0.5454214713888395, 0.6480936519369756,
+                                0.7401241915785544, 0.8200019859739029, 0.8864155270044011,
+                                0.9382745520027328, 0.9747285559713095, 0.9951872199970214};
+  static const double wg[12] = {0.1279381953467522, 0.1258374563468283, 0.1216704729278034,
+                                0.1155056680537256, 0.1074442701159656, 0.0976186521041139,
+                                0.0861901615319533, 0.0733464814110803, 0.0592985849154368,
+                                0.0442774388174198, 0.0285313886289337, 0.0123412297999872};
+  a0 = a1 = 0;
+  const int T = d + 1;
+  for (int k = -4 * T; k < 4 * T; ++k) {
+    const real lo = static_cast<real>(k) / 4, hi = static_cast<real>(k + 1) / 4;
+    const real c = (lo + hi) / 2, h = (hi - lo) / 2;
+    for (int i = 0; i < 12; ++i)
+      for (int sgn : {-1, 1}) {
+        const real t = c + sgn * h * static_cast<real>(xg[i]);
+        const real z = sz(t, F, alpha, d);
+        a0 += h * static_cast<real>(wg[i]) * z * z;
+        a1 += h * static_cast<real>(wg[i]) * std::fabs(t) * z * z;
+      }
+  }
+}
+
 }  // namespace
 
 double greenhall_edf(int alpha, int d, std::int64_t m, std::int64_t F, std::int64_t S,
@@ -71,6 +99,20 @@ double greenhall_edf(int alpha, int d, std::int64_t m, std::int64_t F, std::int6
   const real Fr = static_cast<real>(F);
   const real Sr = static_cast<real>(S);
   const real Mr = static_cast<real>(M);
+  // Greenhall & Riley step 3: beyond J_max = 100 lags the sum is replaced by its large-S limit,
+  // r·sz(0)²/(a0 − a1/r) with r = M/S and a0, a1 the moments of sz², using F = ∞ for the
+  // unmodified variances (defined for α ≤ 0) and F = 1 for the modified one. Stable32 does this;
+  // matching it needs the same approximation (the exact sum differs by ~1.5 % in EDF at r ≈ 10).
+  // For unmodified α = 1, 2 (no F = ∞ limit) we keep the exact sum.
+  constexpr std::int64_t kJmax = 100;
+  if (J > kJmax && (F == 1 || alpha <= 0)) {
+    const real Flim = F == 1 ? real{1} : real{0};
+    real a0 = 0, a1 = 0;
+    sz_moments(Flim, alpha, d, a0, a1);
+    const real r = Mr / Sr;
+    const real z0 = sz(0, Flim, alpha, d);
+    return static_cast<double>(r * z0 * z0 / (a0 - a1 / r));
+  }
   const real z0 = sz(0, Fr, alpha, d);
   real sum = z0 * z0;
   for (std::int64_t j = 1; j < J; ++j) {

@@ -27,13 +27,12 @@ double lag1_autocorrelation(const std::vector<double>& z) {
 }
 
 // Series the noise identification works on at averaging factor m: phase decimated by m, or
-// frequency averaged over disjoint clusters of m (for the modified variance the phase is
-// averaged too, which is what separates flicker from white PM).
-std::vector<double> prepare(std::span<const double> data, bool phase, std::int64_t m,
-                            AllanType type) {
+// frequency averaged over disjoint clusters of m. Stable32 uses the same identification for every
+// variance type (its MDEV/TDEV tables print the OADEV α), and so do we.
+std::vector<double> prepare(std::span<const double> data, bool phase, std::int64_t m) {
   std::vector<double> z;
   const auto n = static_cast<std::int64_t>(data.size());
-  if (phase && type != AllanType::modified) {
+  if (phase) {
     for (std::int64_t i = 0; i < n; i += m) z.push_back(data[i]);
   } else {
     for (std::int64_t i = 0; i + m <= n; i += m) {
@@ -78,7 +77,7 @@ int b1_noise(const std::vector<double>& freq_means) {
 
 int identify_noise(std::span<const double> data, bool phase, std::int64_t m, AllanType type,
                    double /*tau0*/) {
-  std::vector<double> z = prepare(data, phase, m, type);
+  std::vector<double> z = prepare(data, phase, m);
   const int dmax =
       (type == AllanType::hadamard || type == AllanType::hadamard_non_overlapping) ? 3 : 2;
   if (z.size() >= 30) {
@@ -100,10 +99,42 @@ int identify_noise(std::span<const double> data, bool phase, std::int64_t m, All
     const auto n = static_cast<std::int64_t>(data.size());
     for (std::int64_t i = 0; i + m < n; i += m) f.push_back(data[i + m] - data[i]);
   } else {
-    f = prepare(data, false, m, AllanType::overlapping);
+    f = prepare(data, false, m);
   }
   if (f.size() < 3) return 0;
-  return b1_noise(f);
+  const int a = b1_noise(f);
+  if (a < 1) return a;
+  // B1 cannot tell white/flicker PM from each other (same μ) and is noisy with few points: decide
+  // between white FM, flicker PM and white PM by R(n) = MVAR/AVAR (Stable32's second ratio), with
+  // theory 1/2, 3.37/(1.038 + 3 ln(π m)) (f_h = 1/(2τ₀)) and 1/m, split at geometric means.
+  std::vector<double> x;
+  if (phase) {
+    x.assign(data.begin(), data.end());
+  } else {
+    x.resize(data.size() + 1, 0.0);
+    for (std::size_t i = 0; i < data.size(); ++i) x[i + 1] = x[i] + data[i];
+  }
+  const auto n = static_cast<std::int64_t>(x.size());
+  if (n < 3 * m + 1) return a;
+  auto d2 = [&](std::int64_t i) { return x[i + 2 * m] - 2.0 * x[i + m] + x[i]; };
+  double av = 0, mv = 0;
+  for (std::int64_t i = 0; i + 2 * m < n; ++i) av += d2(i) * d2(i);
+  av /= static_cast<double>(n - 2 * m);
+  double inner = 0;
+  for (std::int64_t i = 0; i < m; ++i) inner += d2(i);
+  mv = inner * inner;
+  for (std::int64_t j = 1; j + 3 * m <= n; ++j) {
+    inner += d2(j + m - 1) - d2(j - 1);
+    mv += inner * inner;
+  }
+  mv /= static_cast<double>(n - 3 * m + 1) * static_cast<double>(m) * static_cast<double>(m);
+  const double ratio = mv / av;
+  const double md = static_cast<double>(m);
+  const double r_wfm = 0.5, r_fpm = 3.37 / (1.038 + 3.0 * std::log(3.141592653589793 * md)),
+               r_wpm = 1.0 / md;
+  if (ratio > std::sqrt(r_wfm * r_fpm)) return 0;
+  if (ratio > std::sqrt(r_fpm * r_wpm)) return 1;
+  return 2;
 }
 
 void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<const double> y,

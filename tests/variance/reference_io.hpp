@@ -1,0 +1,81 @@
+#pragma once
+// Test-only readers for ../shared/data (gzip or plain text via zlib, which reads both): numeric
+// columns, Stable32 result tables. Independent of the io module on purpose (a second reader).
+#include <zlib.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace latent::testing {
+
+inline std::vector<std::string> read_lines(const std::filesystem::path& path) {
+  gzFile f = gzopen(path.string().c_str(), "rb");
+  if (f == nullptr) throw std::runtime_error("cannot open " + path.string());
+  std::vector<std::string> lines;
+  std::string cur;
+  char buf[1 << 16];
+  int got = 0;
+  while ((got = gzread(f, buf, sizeof buf)) > 0) {
+    for (int i = 0; i < got; ++i) {
+      if (buf[i] == '\n') {
+        if (!cur.empty() && cur.back() == '\r') cur.pop_back();
+        lines.push_back(cur);
+        cur.clear();
+      } else {
+        cur.push_back(buf[i]);
+      }
+    }
+  }
+  gzclose(f);
+  if (!cur.empty()) lines.push_back(cur);
+  return lines;
+}
+
+// Column `col` (0-based) of a comma-separated table with `header_lines` header lines; lines
+// starting with '#' and empty lines are skipped.
+inline std::vector<double> read_column(const std::filesystem::path& path, int col = 0,
+                                       int header_lines = 0) {
+  std::vector<double> out;
+  int skipped = 0;
+  for (const auto& line : read_lines(path)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (skipped < header_lines) {
+      ++skipped;
+      continue;
+    }
+    const char* p = line.c_str();
+    for (int c = 0; c < col; ++c) {
+      p = std::strchr(p, ',');
+      if (p == nullptr) throw std::runtime_error("missing column in " + path.string());
+      ++p;
+    }
+    out.push_back(std::strtod(p, nullptr));
+  }
+  return out;
+}
+
+struct Stable32Row {
+  long long af = 0;
+  double tau = 0;
+  long long n = 0;
+  int alpha = 0;
+  double min_sigma = 0, sigma = 0, max_sigma = 0;
+};
+
+inline std::vector<Stable32Row> read_stable32(const std::filesystem::path& path) {
+  std::vector<Stable32Row> rows;
+  for (const auto& line : read_lines(path)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream in(line);
+    Stable32Row r;
+    if (in >> r.af >> r.tau >> r.n >> r.alpha >> r.min_sigma >> r.sigma >> r.max_sigma)
+      rows.push_back(r);
+  }
+  return rows;
+}
+
+}  // namespace latent::testing
