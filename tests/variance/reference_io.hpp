@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -54,6 +55,28 @@ inline std::vector<double> read_column(const std::filesystem::path& path, int co
       ++p;
     }
     out.push_back(std::strtod(p, nullptr));
+  }
+  return out;
+}
+
+// The first `ncols` comma-separated columns, in one pass over the file.
+inline std::vector<std::vector<double>> read_columns(const std::filesystem::path& path, int ncols,
+                                                     int header_lines = 0) {
+  std::vector<std::vector<double>> out(ncols);
+  int skipped = 0;
+  for (const auto& line : read_lines(path)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (skipped < header_lines) {
+      ++skipped;
+      continue;
+    }
+    const char* p = line.c_str();
+    for (int c = 0; c < ncols; ++c) {
+      char* end = nullptr;
+      out[c].push_back(std::strtod(p, &end));
+      p = end;
+      if (*p == ',') ++p;
+    }
   }
   return out;
 }
