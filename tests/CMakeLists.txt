@@ -53,3 +53,11 @@ foreach(module IN ITEMS core io process variance gmwm statespace cli)
     latent_module_tests(${module})
   endif()
 endforeach()
+
+# The CLI tests run the real `latent` binary on real files.
+foreach(exe IN ITEMS test_cli test_cli_reference)
+  if(TARGET ${exe})
+    target_compile_definitions(${exe} PRIVATE LATENT_CLI_PATH="$<TARGET_FILE:latent_cli>")
+    add_dependencies(${exe} latent_cli)
+  endif()
+endforeach()

@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <exception>
 
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
@@ -20,8 +20,8 @@ int main(int argc, char** argv) {
   register_allan_command(app);
   register_wv_command(app);
   register_simulate_command(app);
-  register_fit_command(app);
-  register_kf_command(app);
+  // fit: registered when the gmwm module lands
+  // kf: registered when the statespace module lands
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

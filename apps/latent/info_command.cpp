@@ -1,0 +1,119 @@
+// latent info FILE: columns, length, sampling rate (given or inferred), units, basic statistics.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/core.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "text_table.hpp"
+
+namespace latent::cli {
+namespace {
+
+struct ColumnStats {
+  double mean = 0, sd = 0, min = 0, max = 0;
+  std::size_t non_finite = 0;
+};
+
+ColumnStats stats(const std::vector<double>& x) {
+  ColumnStats s;
+  s.min = std::numeric_limits<double>::infinity();
+  s.max = -s.min;
+  double n = 0, mean = 0, m2 = 0;  // Welford: stable for long biased series
+  for (double v : x) {
+    if (!std::isfinite(v)) {
+      ++s.non_finite;
+      continue;
+    }
+    n += 1;
+    const double d = v - mean;
+    mean += d / n;
+    m2 += d * (v - mean);
+    s.min = std::min(s.min, v);
+    s.max = std::max(s.max, v);
+  }
+  s.mean = mean;
+  s.sd = n > 1 ? std::sqrt(m2 / (n - 1)) : 0.0;
+  return s;
+}
+
+void run(InputArgs in, const OutputArgs& out) {
+  const bool rate_known = in.rate_hz > 0 || !in.time_column.empty();
+  if (!rate_known) in.rate_hz = 1.0;  // placeholder: reported as unknown
+  const io::SeriesFile f = load_input(in, /*require_finite=*/false);
+  const double rate = f.series.empty() ? 0.0 : f.series[0].rate_hz;
+  const double duration = rate_known && rate > 0 ? static_cast<double>(f.rows) / rate : 0.0;
+
+  nlohmann::json j;
+  j["file"] = in.path;
+  j["rows"] = f.rows;
+  j["rate_hz"] = rate_known ? nlohmann::json(rate) : nlohmann::json(nullptr);
+  j["rate_source"] = in.time_column.empty() ? (rate_known ? "given" : "unknown") : "time column";
+  j["duration_s"] = rate_known ? nlohmann::json(duration) : nlohmann::json(nullptr);
+  if (f.rate) {
+    j["time"] = {{"median_dt_s", f.rate->median_dt_s},
+                 {"max_relative_jitter", f.rate->max_rel_jitter},
+                 {"gaps", f.rate->gap_count},
+                 {"largest_gap_s", f.rate->largest_gap_s}};
+  }
+  j["warnings"] = f.warnings;
+  std::vector<ColumnStats> st;
+  for (const auto& s : f.series) {
+    st.push_back(stats(s.samples));
+    const auto& c = st.back();
+    j["columns"].push_back({{"name", s.name},
+                            {"unit", s.unit},
+                            {"mean", c.mean},
+                            {"sd", c.sd},
+                            {"min", c.min},
+                            {"max", c.max},
+                            {"non_finite", c.non_finite}});
+  }
+  auto csv = [&] {
+    std::string s = "name,unit,rows,rate_hz,mean,sd,min,max,non_finite\n";
+    for (std::size_t i = 0; i < f.series.size(); ++i) {
+      s += fmt::format("{},{},{},{},{},{},{},{},{}\n", f.series[i].name, f.series[i].unit, f.rows,
+                       rate_known ? exact(rate) : "", exact(st[i].mean), exact(st[i].sd),
+                       exact(st[i].min), exact(st[i].max), st[i].non_finite);
+    }
+    return s;
+  };
+  auto table = [&] {
+    fmt::print("{}: {} rows, {} data column(s)\n", in.path, f.rows, f.series.size());
+    if (rate_known) {
+      fmt::print("sampling rate: {} Hz ({}), duration {} s ({} h)\n", num(rate, 8),
+                 in.time_column.empty() ? "given" : "from time column '" + in.time_column + "'",
+                 num(duration), num(duration / 3600.0, 4));
+    } else {
+      fmt::print("sampling rate: unknown (give --rate HZ or --time-column NAME)\n");
+    }
+    if (f.rate) {
+      fmt::print("time steps: median {} s, max jitter {} %, {} gap(s){}\n",
+                 num(f.rate->median_dt_s), num(100.0 * f.rate->max_rel_jitter, 3),
+                 f.rate->gap_count,
+                 f.rate->gap_count ? ", largest " + num(f.rate->largest_gap_s) + " s" : "");
+    }
+    TextTable t({"column", "unit", "mean", "sd", "min", "max", "non-finite"});
+    for (std::size_t i = 0; i < f.series.size(); ++i) {
+      t.add_row({f.series[i].name, unit_or(f.series[i].unit, "-"), num(st[i].mean), num(st[i].sd),
+                 num(st[i].min), num(st[i].max), std::to_string(st[i].non_finite)});
+    }
+    t.print();
+  };
+  emit(out, j, csv, table);
+}
+
+}  // namespace
+}  // namespace latent::cli
+
+void register_info_command(CLI::App& app) {
+  using namespace latent::cli;
+  auto* cmd = app.add_subcommand("info", "Columns, length, sampling rate, units and statistics");
+  auto in = std::make_shared<InputArgs>();
+  auto out = std::make_shared<OutputArgs>();
+  add_input_args(*cmd, *in);
+  add_output_args(*cmd, *out, "the summary");
+  cmd->callback([in, out] { run(*in, *out); });
+}

@@ -1,0 +1,111 @@
+// latent wv FILE: Haar wavelet variance per scale with its confidence interval (MATHS §2).
+#include <fmt/core.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "latent/variance/wavelet_variance.hpp"
+#include "text_table.hpp"
+
+namespace latent::cli {
+namespace {
+
+struct WvArgs {
+  bool robust = false;
+  double eff = 0.6;
+  int levels = 0;
+  double confidence = 0.95;
+};
+
+void run(const InputArgs& in, const WvArgs& a, const OutputArgs& out) {
+  if (!(a.confidence > 0.0 && a.confidence < 1.0))
+    throw UsageError("--confidence " + num(a.confidence) + ": expected a value in (0, 1)");
+  variance::WaveletVarianceOptions opt;
+  opt.robust = a.robust;
+  opt.efficiency = a.eff;
+  opt.levels = a.levels;
+  opt.alpha = 1.0 - a.confidence;
+  const io::SeriesFile f = load_input(in);
+  std::vector<variance::WaveletVariance> results;
+  for (const auto& s : f.series) {
+    results.push_back(variance::wavelet_variance(s.samples, opt, s.rate_hz));
+  }
+  nlohmann::json j;
+  j["file"] = in.path;
+  j["confidence"] = a.confidence;
+  for (std::size_t c = 0; c < results.size(); ++c) {
+    const auto& r = results[c];
+    nlohmann::json jc;
+    jc["column"] = f.series[c].name;
+    jc["unit"] = f.series[c].unit;
+    jc["variance_unit"] = squared_unit(f.series[c].unit);
+    jc["rate_hz"] = r.rate_hz;
+    jc["n"] = r.n;
+    jc["estimator"] = r.estimator;
+    jc["status"] = std::string(to_string(r.status));
+    if (!r.message.empty()) jc["message"] = r.message;
+    std::vector<double> scale_s;
+    for (double t : r.scales) scale_s.push_back(t / r.rate_hz);
+    jc["scale_samples"] = std::vector<double>(r.scales.begin(), r.scales.end());
+    jc["scale_s"] = scale_s;
+    jc["variance"] = std::vector<double>(r.variance.begin(), r.variance.end());
+    jc["ci_low"] = std::vector<double>(r.ci_low.begin(), r.ci_low.end());
+    jc["ci_high"] = std::vector<double>(r.ci_high.begin(), r.ci_high.end());
+    jc["edf"] = std::vector<double>(r.edf.begin(), r.edf.end());
+    jc["n_coefficients"] = std::vector<int>(r.n_coefficients.begin(), r.n_coefficients.end());
+    j["columns"].push_back(jc);
+  }
+  auto csv = [&] {
+    std::string s = "scale_samples,scale_s,variance,ci_low,ci_high,edf,n_coefficients,column\n";
+    for (std::size_t c = 0; c < results.size(); ++c) {
+      const auto& r = results[c];
+      for (Eigen::Index i = 0; i < r.scales.size(); ++i) {
+        s += fmt::format("{},{},{},{},{},{},{},{}\n", exact(r.scales[i]),
+                         exact(r.scales[i] / r.rate_hz), exact(r.variance[i]), exact(r.ci_low[i]),
+                         exact(r.ci_high[i]), exact(r.edf[i]), r.n_coefficients[i],
+                         f.series[c].name);
+      }
+    }
+    return s;
+  };
+  auto table = [&] {
+    for (std::size_t c = 0; c < results.size(); ++c) {
+      const auto& r = results[c];
+      const std::string u2 = squared_unit(f.series[c].unit);
+      fmt::print("Haar wavelet variance of '{}' ({} samples at {} Hz), {}, {} % intervals\n",
+                 f.series[c].name, r.n, num(r.rate_hz, 8), r.estimator, num(100 * a.confidence, 4));
+      if (r.status != Status::ok) fmt::print("  status: {}: {}\n", to_string(r.status), r.message);
+      TextTable t({"level", "scale [samples]", "scale [s]", "variance [" + u2 + "]", "low", "high",
+                   "coefficients"});
+      for (Eigen::Index i = 0; i < r.scales.size(); ++i) {
+        t.add_row({std::to_string(i + 1), num(r.scales[i], 10), num(r.scales[i] / r.rate_hz),
+                   num(r.variance[i]), num(r.ci_low[i]), num(r.ci_high[i]),
+                   std::to_string(r.n_coefficients[i])});
+      }
+      t.print();
+      if (c + 1 < results.size()) fmt::print("\n");
+    }
+  };
+  emit(out, j, csv, table);
+}
+
+}  // namespace
+}  // namespace latent::cli
+
+void register_wv_command(CLI::App& app) {
+  using namespace latent::cli;
+  auto* cmd = app.add_subcommand("wv", "Haar wavelet variance per scale with confidence intervals");
+  auto in = std::make_shared<InputArgs>();
+  auto a = std::make_shared<WvArgs>();
+  auto out = std::make_shared<OutputArgs>();
+  add_input_args(*cmd, *in);
+  cmd->add_flag("--robust", a->robust, "Robust (Tukey biweight) wavelet variance");
+  cmd->add_option("--eff", a->eff, "Gaussian efficiency of the robust estimator, in (0, 1)")
+      ->capture_default_str();
+  cmd->add_option("--levels", a->levels, "Number of levels J (default ⌊log₂N⌋ − 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals")
+      ->capture_default_str();
+  add_output_args(*cmd, *out, "the wavelet variance");
+  cmd->callback([in, a, out] { run(*in, *a, *out); });
+}

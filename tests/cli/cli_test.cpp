@@ -1,0 +1,167 @@
+// End-to-end tests of the `latent` binary: real files in, exit codes, outputs, no partial files.
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "testing/temp_dir.hpp"
+
+namespace latent::testing {
+namespace {
+
+void write_text(const std::filesystem::path& p, const std::string& s) {
+  std::ofstream f(p, std::ios::binary);
+  f << s;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  TempDir dir;
+  std::string q(const std::string& name) const { return "'" + (dir / name).string() + "'"; }
+  bool exists(const std::string& name) const { return std::filesystem::exists(dir / name); }
+};
+
+TEST_F(Cli, HelpAndUsage) {
+  EXPECT_EQ(run_cli("--help", dir.path()).exit_code, 0);
+  auto r = run_cli("", dir.path());
+  EXPECT_EQ(r.exit_code, 1);
+  r = run_cli("allan", dir.path());  // missing input file
+  EXPECT_EQ(r.exit_code, 1);
+  r = run_cli("nosuchcommand", dir.path());
+  EXPECT_EQ(r.exit_code, 1);
+}
+
+TEST_F(Cli, SimulateThenCharacterise) {
+  // WN(σ² = 4) at 10 Hz: the Haar WV at level 1 (τ = 2) is σ²/2 = 2 (MATHS §1.1).
+  auto r = run_cli(
+      "simulate --model 'WN(sigma2=4)' --n 65536 --rate 10 --seed 3 --names gyro_x "
+      "--units deg/s -o " +
+          q("wn.csv"),
+      dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(exists("wn.csv"));
+
+  r = run_cli("info " + q("wn.csv") + " --rate 10 --json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto info = nlohmann::json::parse(r.out);
+  EXPECT_EQ(info["rows"], 65536);
+  EXPECT_EQ(info["columns"][0]["name"], "gyro_x");
+  EXPECT_EQ(info["columns"][0]["unit"], "deg/s");
+  // sd of 65536 N(0, 4) draws: SE(sd) ≈ 2/sqrt(2·65536) = 0.0055; 6 SE bound.
+  EXPECT_NEAR(info["columns"][0]["sd"].get<double>(), 2.0, 6 * 0.0055);
+
+  r = run_cli("wv " + q("wn.csv") + " --rate 10 --column gyro_x --csv", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "scale_samples,scale_s,variance,ci_low,ci_high,edf,n_coefficients,column");
+  // First data row: level 1, τ = 2 samples = 0.2 s; its 95 % interval must cover the truth 2.0
+  // (fails with probability 5 % for a random seed; this seed is fixed).
+  const auto line1 = r.out.substr(r.out.find('\n') + 1);
+  double tau = 0, tau_s = 0, v = 0, lo = 0, hi = 0;
+  ASSERT_EQ(std::sscanf(line1.c_str(), "%lf,%lf,%lf,%lf,%lf", &tau, &tau_s, &v, &lo, &hi), 5);
+  EXPECT_EQ(tau, 2.0);
+  EXPECT_DOUBLE_EQ(tau_s, 0.2);
+  EXPECT_LT(lo, 2.0);
+  EXPECT_GT(hi, 2.0);
+
+  r = run_cli("allan " + q("wn.csv") + " --rate 10 --json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto av = nlohmann::json::parse(r.out);
+  // AV of WN at m = 1 is σ² = 4 (MATHS §1.2: σ²/n).
+  EXPECT_EQ(av["columns"][0]["cluster_samples"][0], 1);
+  EXPECT_NEAR(av["columns"][0]["variance"][0].get<double>(), 4.0, 6 * 4.0 * std::sqrt(1.0 / 65536));
+
+  r = run_cli(
+      "allan " + q("wn.csv") + " --rate 10 --type modified --taus decade -o " + q("mav.csv"),
+      dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(read_file(dir / "mav.csv").find("column,cluster_samples,tau_s"), std::string::npos);
+}
+
+TEST_F(Cli, SimulateNpyWithComponentsIsReproducible) {
+  const std::string model = "'WN(1e-4)+RW(1e-9)+GM(beta=0.01,sigma2_gm=1e-6)'";
+  auto r = run_cli(
+      "simulate --model " + model + " --n 5000 --rate 100 --seed 7 --components -o " + q("a.npy"),
+      dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli(
+      "simulate --model " + model + " --n 5000 --rate 100 --seed 7 --components -o " + q("b.npy"),
+      dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string a = read_file(dir / "a.npy"), b = read_file(dir / "b.npy");
+  EXPECT_EQ(a, b);
+  // 4 columns (sum + 3 components) × 5000 float64 + header.
+  EXPECT_GT(a.size(), 4u * 5000u * 8u);
+  r = run_cli("info " + q("a.npy") + " --rate 100 --json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["columns"].size(), 4u);
+}
+
+TEST_F(Cli, BadInputGivesExitTwoAndNoOutput) {
+  write_text(dir / "empty.csv", "");
+  write_text(dir / "one.csv", "x\n1.0\n");
+  write_text(dir / "text.csv", "x,y\n1,2\n3,abc\n5,6\n");
+  write_text(dir / "nan.csv", "x\n1\n2\nnan\n4\n5\n6\n7\n8\n9\n10\n");
+  struct Case {
+    std::string args, expect;
+  };
+  const Case cases[] = {
+      {"wv " + q("empty.csv") + " --rate 1", "empty"},
+      {"wv " + q("one.csv") + " --rate 1", "sample"},
+      {"wv " + q("text.csv") + " --rate 1", "abc"},
+      {"wv " + q("text.csv") + " --rate 1 --column nosuch", "nosuch"},
+      {"wv " + q("nan.csv") + " --rate 1", "nan.csv:4: column 'x'"},
+      {"allan " + q("nan.csv") + " --rate 1", "nan.csv:4: column 'x'"},
+  };
+  for (const auto& c : cases) {
+    auto r = run_cli(c.args + " -o " + q("out.json"), dir.path());
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one-line error expected: " << r.err;
+    EXPECT_FALSE(exists("out.json")) << c.args;
+  }
+}
+
+TEST_F(Cli, BadRateAndModelText) {
+  write_text(dir / "x.csv", "x\n1\n2\n3\n4\n5\n6\n7\n8\n");
+  auto r = run_cli("wv " + q("x.csv") + " --rate -5", dir.path());
+  EXPECT_EQ(r.exit_code, 1) << r.err;  // usage: rate must be positive
+  r = run_cli("wv " + q("x.csv") + " --rate abc", dir.path());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  r = run_cli("wv " + q("x.csv"), dir.path());  // no rate, no time column
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("rate"), std::string::npos) << r.err;
+
+  struct Case {
+    std::string model, expect;
+  };
+  const Case cases[] = {{"WN(1e-4)+XYZ(3)", "XYZ"},
+                        {"WN(-1)", "-1"},
+                        {"WN(1e-4", ")"},
+                        {"AR1(phi=1.5,sigma2=1)", "1.5"},
+                        {"WN+RW", "value"}};
+  for (const auto& c : cases) {
+    r = run_cli("simulate --model '" + c.model + "' --n 100 -o " + q("sim.npy"), dir.path());
+    EXPECT_EQ(r.exit_code, 2) << c.model << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.model << "\n" << r.err;
+    EXPECT_FALSE(exists("sim.npy")) << c.model;
+  }
+}
+
+TEST_F(Cli, TimeColumnInfersRate) {
+  std::string s = "time,gyro[rad/s]\n";
+  for (int i = 0; i < 200; ++i) s += std::to_string(i * 0.01) + "," + std::to_string(i % 7) + "\n";
+  write_text(dir / "t.csv", s);
+  auto r = run_cli("info " + q("t.csv") + " --time-column time --json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["rate_hz"].get<double>(), 100.0, 1e-6);
+  EXPECT_EQ(j["columns"][0]["name"], "gyro");
+  EXPECT_EQ(j["columns"][0]["unit"], "rad/s");
+}
+
+}  // namespace
+}  // namespace latent::testing
