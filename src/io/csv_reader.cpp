@@ -458,8 +458,8 @@ Table parse_csv(std::string_view text, const CsvOptions& options, std::string_vi
 
 Table read_table(const std::filesystem::path& path, const CsvOptions& options) {
   check_options(options);
-  const std::string bytes = detail::read_file_bytes(path);
-  return parse_csv(bytes, options, path.string());
+  const detail::Bytes bytes = detail::read_file_bytes(path);
+  return parse_csv(bytes.view(), options, path.string());
 }
 
 }  // namespace latent::io

@@ -14,7 +14,7 @@
 namespace latent::io::detail {
 namespace {
 
-std::string gunzip_file(const std::filesystem::path& path, std::size_t size_hint) {
+Bytes gunzip_file(const std::filesystem::path& path, std::size_t size_hint) {
   gzFile gz = gzopen(path.c_str(), "rb");
   if (gz == nullptr) {
     throw IoError("cannot open '" + path.string() + "': " + std::strerror(errno));
@@ -22,13 +22,14 @@ std::string gunzip_file(const std::filesystem::path& path, std::size_t size_hint
   gzbuffer(gz, 1u << 20);
   // Decompress straight into the final buffer, sized from ISIZE: no regrowth copies, and only
   // one more read to see the end of the stream (files > 4 GiB or concatenated members grow it).
-  std::string out(size_hint, '\0');
+  Bytes out(size_hint);
   std::size_t used = 0;
   for (;;) {
-    if (used == out.size())
-      out.resize(out.size() + std::max<std::size_t>(out.size() / 2, 1u << 20));
+    if (used == out.capacity()) {
+      out.reserve(out.capacity() + std::max<std::size_t>(out.capacity() / 2, 1u << 20));
+    }
     constexpr std::size_t max_read = 1u << 30;  // gzread takes an unsigned count
-    const std::size_t want = std::min(out.size() - used, max_read);
+    const std::size_t want = std::min(out.capacity() - used, max_read);
     const int n = gzread(gz, out.data() + used, static_cast<unsigned>(want));
     if (n < 0) {
       int code = 0;
@@ -39,7 +40,7 @@ std::string gunzip_file(const std::filesystem::path& path, std::size_t size_hint
     if (n == 0) break;
     used += static_cast<std::size_t>(n);
   }
-  out.resize(used);
+  out.set_size(used);
   // gzread reports a truncated stream only through gzerror at end of file.
   int code = Z_OK;
   const char* msg = gzerror(gz, &code);
@@ -59,7 +60,15 @@ std::string gunzip_file(const std::filesystem::path& path, std::size_t size_hint
 
 }  // namespace
 
-std::string read_file_bytes(const std::filesystem::path& path) {
+void Bytes::reserve(std::size_t capacity) {
+  if (capacity <= cap_) return;
+  std::unique_ptr<char[]> next(new char[capacity]);  // default-initialised: no page touched yet
+  if (size_ > 0) std::memcpy(next.get(), buf_.get(), size_);
+  buf_ = std::move(next);
+  cap_ = capacity;
+}
+
+Bytes read_file_bytes(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw IoError("cannot read '" + path.string() + "': it is a directory");
@@ -81,12 +90,16 @@ std::string read_file_bytes(const std::filesystem::path& path) {
         static_cast<std::size_t>(isize[0]) | (static_cast<std::size_t>(isize[1]) << 8) |
         (static_cast<std::size_t>(isize[2]) << 16) | (static_cast<std::size_t>(isize[3]) << 24);
     in.close();
-    return gunzip_file(path, hint + 1);
+    // ISIZE comes from the file: cap it by deflate's maximum ratio (~1032:1) so that a corrupt
+    // trailer cannot ask for gigabytes.
+    const std::size_t cap = static_cast<std::size_t>(size) * 1032 + (1u << 16);
+    return gunzip_file(path, std::min(hint, cap) + 1);
   }
-  std::string out(static_cast<std::size_t>(size), '\0');
+  Bytes out(static_cast<std::size_t>(size) + 1);
   in.seekg(0, std::ios::beg);
   in.read(out.data(), size);
   if (in.gcount() != size) throw IoError("cannot read '" + path.string() + "': short read");
+  out.set_size(static_cast<std::size_t>(size));
   return out;
 }
 

@@ -250,8 +250,8 @@ Table parse_npy(std::string_view bytes, std::string_view source) {
 }
 
 Table read_npy(const std::filesystem::path& path) {
-  const std::string bytes = detail::read_file_bytes(path);
-  return parse_npy(bytes, path.string());
+  const detail::Bytes bytes = detail::read_file_bytes(path);
+  return parse_npy(bytes.view(), path.string());
 }
 
 void write_npy(const std::filesystem::path& path, const Table& table, NpyDtype dtype) {

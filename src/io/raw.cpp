@@ -13,10 +13,10 @@ Table read_raw(const std::filesystem::path& path, const RawOptions& options) {
     throw InvalidArgument("columns: 0; expected the number of values per row (≥ 1) of '" +
                           path.string() + "'");
   }
-  const std::string bytes = detail::read_file_bytes(path);
+  const detail::Bytes bytes = detail::read_file_bytes(path);
   const std::size_t item = options.dtype == RawDtype::f64 ? 8 : 4;
   const std::size_t row_bytes = item * options.columns;
-  if (bytes.empty()) throw IoError(path.string() + ": raw file is empty");
+  if (bytes.size() == 0) throw IoError(path.string() + ": raw file is empty");
   if (bytes.size() % row_bytes != 0) {
     throw IoError(path.string() + ": raw file holds " + std::to_string(bytes.size()) +
                   " bytes, not a multiple of " + std::to_string(row_bytes) + " (" +
