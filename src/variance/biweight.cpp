@@ -11,10 +11,25 @@
 namespace latent::variance {
 namespace {
 
-// A[k] = E[a^k ; |Z| ≤ c] with a = Z²/c², from the truncated moments
+// A[k] = E[a^k ; |Z| ≤ c] with a = Z²/c², exactly: for c ≥ 3 from the truncated moments
 // μ_{2k} = (2k − 1) μ_{2k−2} − 2 c^{2k−1} φ(c), μ_0 = 2Φ(c) − 1.
 std::array<double, 11> truncated_moments(double c) {
   std::array<double, 11> a{};
+  if (c < 3.0) {
+    // Small c: the upward recursion cancels catastrophically; use the convergent series
+    // E[a^k; |Z| ≤ c] = (2c/√(2π)) Σ_n (−c²/2)^n / (n! (2k + 2n + 1)) (term-wise integration).
+    for (int k = 0; k < 11; ++k) {
+      double term = 1.0, sum = 0.0;
+      for (int n = 0; n < 200; ++n) {
+        const double add = term / (2 * k + 2 * n + 1);
+        sum += add;
+        if (std::abs(add) < 1e-18 * std::abs(sum)) break;
+        term *= -0.5 * c * c / (n + 1);
+      }
+      a[k] = 2.0 * c / std::sqrt(2.0 * std::numbers::pi) * sum;
+    }
+    return a;
+  }
   const double pc = std::exp(-0.5 * c * c) / std::sqrt(2.0 * std::numbers::pi);
   double mu = 2.0 * normal_cdf(c) - 1.0;
   double c_pow = c;  // c^{2k−1}

@@ -71,8 +71,9 @@ ChiMean chi_mean(const double* b, std::int64_t m, std::int64_t count, double c, 
 // classical scale (one pass already done), walk down in steps of e^{−1/4} until the sign changes,
 // then safeguarded Newton in t = log s.
 double robust_scale(const double* b, std::int64_t m, std::int64_t count, double c, double delta,
-                    double s0, int& passes) {
+                    double s0, int& passes, bool& bracketed) {
   passes = 0;
+  bracketed = true;
   if (!(s0 > 0)) return 0.0;
   double t_hi = std::log(s0);
   ChiMean g = chi_mean(b, m, count, c, t_hi);
@@ -94,6 +95,10 @@ double robust_scale(const double* b, std::int64_t m, std::int64_t count, double 
       gl = chi_mean(b, m, count, c, t_lo);
       ++passes;
     }
+  }
+  if (passes >= 400) {  // no sign change: contamination beyond the breakdown point
+    bracketed = false;
+    return s0;
   }
   double t = 0.5 * (t_lo + t_hi);
   for (int it = 0; it < 100; ++it) {
@@ -198,13 +203,16 @@ WaveletVariance wavelet_variance(std::span<const double> x, const WaveletVarianc
         ss += w * w;
       }
       int passes = 0;
+      bool bracketed = true;
       const double s = robust_scale(b.data(), m, count, c, delta,
-                                    std::sqrt(ss / static_cast<double>(count)), passes);
+                                    std::sqrt(ss / static_cast<double>(count)), passes, bracketed);
       r.variance[j] = s * s;
       r.robust_iterations[j] = passes + 1;
-      if (passes >= 400) {
+      if (!bracketed) {
+        // Reported, with the classical value in place (never a spurious scale of 0).
         r.status = Status::not_converged;
-        r.message = "robust scale did not converge at level " + std::to_string(j + 1);
+        r.message = "robust scale equation has no root at level " + std::to_string(j + 1) +
+                    " (contamination beyond the breakdown point?); classical value reported";
       }
       for (std::int64_t i = 0; i < count; ++i) b[i] = 0.5 * (b[i + m] + b[i]);
       valid = count;

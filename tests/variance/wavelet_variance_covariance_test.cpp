@@ -1,0 +1,91 @@
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <Eigen/Cholesky>
+
+#include "latent/core/error.hpp"
+#include "latent/core/random.hpp"
+#include "latent/variance/wavelet_variance.hpp"
+
+namespace lv = latent::variance;
+
+namespace {
+
+// WN(σ²) + AR1(φ, s²) with stationary start (MATHS 1), simulated here independently.
+std::vector<double> wn_ar1(std::size_t n, double s2_wn, double phi, double s2_ar,
+                           latent::Rng& rng) {
+  std::vector<double> x(n);
+  double a = rng.normal() * std::sqrt(s2_ar / (1 - phi * phi));
+  for (std::size_t t = 0; t < n; ++t) {
+    if (t > 0) a = phi * a + std::sqrt(s2_ar) * rng.normal();
+    x[t] = a + std::sqrt(s2_wn) * rng.normal();
+  }
+  return x;
+}
+
+// Autocovariance of the increments ΔX of WN + AR1.
+double increment_acf(std::int64_t h, double s2_wn, double phi, double s2_ar) {
+  auto g = [&](std::int64_t k) {
+    return s2_ar / (1 - phi * phi) * std::pow(phi, static_cast<double>(std::abs(k)));
+  };
+  double wn = h == 0 ? 2 * s2_wn : (std::abs(h) == 1 ? -s2_wn : 0.0);
+  return wn + 2 * g(h) - g(h - 1) - g(h + 1);
+}
+
+}  // namespace
+
+TEST(WaveletVarianceCovariance, ModelWhiteNoiseDiagonalIsExact) {
+  // WN alone: W_{1,t} = ½(X_t − X_{t−1}), Var = σ²/2, lag-1 autocovariance −σ²/4 and zero beyond.
+  // Var(ν̂_1) = (1/M²)[M·2(σ²/2)² + 2(M − 1)·2(σ²/4)²] with M = n − 1 (hand-derived).
+  const double s2 = 1.7;
+  const std::int64_t n = 100;
+  const auto cov = lv::wavelet_variance_covariance_model(
+      [&](std::int64_t h) { return h == 0 ? 2 * s2 : (h == 1 ? -s2 : 0.0); }, 0.0, 3, n);
+  const double m = n - 1;
+  const double expect =
+      (m * 2 * std::pow(s2 / 2, 2) + 2 * (m - 1) * 2 * std::pow(s2 / 4, 2)) / (m * m);
+  EXPECT_NEAR(cov(0, 0) / expect, 1.0, 1e-12);
+  EXPECT_NEAR((cov - cov.transpose()).norm(), 0.0, 1e-18);
+}
+
+TEST(WaveletVarianceCovariance, DriftMeanTermAndRandomWalkSupport) {
+  // RW increments are white: γ_Δ(0) = γ²; with drift the Isserlis mean term 4μ_jμ_kγ adds. The
+  // result must grow with the drift and stay symmetric positive definite.
+  const auto a = lv::wavelet_variance_covariance_model(
+      [](std::int64_t h) { return h == 0 ? 1e-2 : 0.0; }, 0.0, 6, 1000);
+  const auto b = lv::wavelet_variance_covariance_model(
+      [](std::int64_t h) { return h == 0 ? 1e-2 : 0.0; }, 0.05, 6, 1000);
+  for (int j = 0; j < 6; ++j) EXPECT_GT(b(j, j), a(j, j));
+  EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(a).info(), Eigen::Success);
+  EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(b).info(), Eigen::Success);
+}
+
+TEST(WaveletVarianceCovariance, DataEstimatorAgreesWithModelOnAverage) {
+  // The data estimator (2/M)Σ_{|h|≤τ_j+τ_k} γ̂² averaged over 20 series of WN(1) + AR1(0.5, 0.1)
+  // (correlation length ≈ 1.4 samples, so the automatic lag window holds ≥ 99 % of the sum) must
+  // agree with the exact model covariance on the diagonal of levels 1..6. The average of 20 has a
+  // relative spread ≈ 1/√(20·M/(2τ)) ≈ 2.8 % at level 6; bound 10 %.
+  const int R = 20, J = 6;
+  const std::int64_t n = 8192;
+  latent::Rng rng(99);
+  Eigen::MatrixXd acc = Eigen::MatrixXd::Zero(J, J);
+  for (int r = 0; r < R; ++r) {
+    const auto x = wn_ar1(n, 1.0, 0.5, 0.1, rng);
+    acc += lv::wavelet_variance_covariance(x, J);
+  }
+  acc /= R;
+  const auto model = lv::wavelet_variance_covariance_model(
+      [&](std::int64_t h) { return increment_acf(h, 1.0, 0.5, 0.1); }, 0.0, J, n);
+  for (int j = 0; j < J; ++j) EXPECT_NEAR(acc(j, j) / model(j, j), 1.0, 0.10) << j + 1;
+}
+
+TEST(WaveletVarianceCovariance, BadInput) {
+  const std::vector<double> x(64, 1.0);
+  EXPECT_THROW(lv::wavelet_variance_covariance(x, 7), latent::InvalidArgument);
+  EXPECT_THROW(lv::wavelet_variance_covariance(x, 0), latent::InvalidArgument);
+  EXPECT_THROW(lv::wavelet_variance_covariance(x, 3, -1), latent::InvalidArgument);
+  EXPECT_THROW(lv::wavelet_variance_covariance_model(nullptr, 0.0, 3, 64), latent::InvalidArgument);
+  EXPECT_THROW(lv::wavelet_variance_covariance_model([](std::int64_t) { return 1.0; }, 0.0, 3, 2),
+               latent::InvalidArgument);
+}
