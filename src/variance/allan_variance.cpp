@@ -271,6 +271,30 @@ AllanResult allan_variance_phase(std::span<const double> x, double tau0_s,
                  true, tau0_s, opt);
 }
 
+AllanResult allan_variance_from_wavelet(const WaveletVariance& wv) {
+  if (wv.robust)
+    throw InvalidArgument("allan_variance_from_wavelet: wv is robust, expected the classical WV");
+  AllanResult r;
+  const auto k = static_cast<Eigen::Index>(wv.levels());
+  r.rate_hz = wv.rate_hz;
+  r.type = AllanType::overlapping;
+  r.tau_s.resize(k);
+  r.variance = 2.0 * wv.variance;
+  r.deviation = r.variance.array().sqrt();
+  r.dev_low = Eigen::VectorXd::Zero(k);
+  r.dev_high = Eigen::VectorXd::Zero(k);
+  r.edf = Eigen::VectorXd::Zero(k);
+  r.alpha.assign(static_cast<std::size_t>(k), 0);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    r.m.push_back(static_cast<std::int64_t>(wv.scales[j] / 2));
+    r.tau_s[j] = wv.scales[j] / 2 / wv.rate_hz;
+    r.n_terms.push_back(wv.n_coefficients[j]);
+  }
+  r.status = wv.status;
+  r.message = "no intervals (derived from the wavelet variance)";
+  return r;
+}
+
 AllanResult time_deviation(const AllanResult& mod) {
   if (mod.type != AllanType::modified)
     throw InvalidArgument("time_deviation: result type is not AllanType::modified");

@@ -8,6 +8,7 @@
 
 #include "latent/core/error.hpp"
 #include "latent/core/random.hpp"
+#include "latent/variance/wavelet_variance.hpp"
 
 namespace lv = latent::variance;
 
@@ -129,4 +130,21 @@ TEST(AllanVariance, BadInput) {
   y[3] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(lv::allan_variance(y, 1.0), latent::InvalidArgument);
   EXPECT_THROW(lv::allan_variance_phase(std::vector<double>{1, 2}, 1.0), latent::InvalidArgument);
+}
+
+TEST(AllanVariance, FromWaveletVarianceIsTheOctaveGrid) {
+  // With the default J = ⌊log₂N⌋ − 1, m = 2^{j−1} runs exactly over Stable32's octave grid
+  // (m ≤ N/4), and AV(m) = 2 ν̂²(2m) with the same number of terms.
+  std::vector<double> y(5000);
+  latent::Rng(8).fill_normal(y);
+  lv::AllanOptions o;
+  o.intervals = false;
+  const auto direct = lv::allan_variance(y, 50.0, o);
+  const auto derived = lv::allan_variance_from_wavelet(lv::wavelet_variance(y, {}, 50.0));
+  ASSERT_EQ(direct.m, derived.m);
+  EXPECT_EQ(direct.n_terms, derived.n_terms);
+  for (std::size_t i = 0; i < direct.m.size(); ++i) {
+    EXPECT_NEAR(derived.variance[i] / direct.variance[i], 1.0, 1e-14);
+    EXPECT_DOUBLE_EQ(derived.tau_s[i], direct.tau_s[i]);
+  }
 }

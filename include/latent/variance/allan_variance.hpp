@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "latent/core/status.hpp"
+#include "latent/variance/wavelet_variance.hpp"
 
 namespace latent::variance {
 
@@ -77,6 +78,12 @@ AllanResult allan_variance(std::span<const double> y, double rate_hz, const Alla
 // x: phase (time-error) samples [s] spaced τ₀.
 AllanResult allan_variance_phase(std::span<const double> x, double tau0_s,
                                  const AllanOptions& opt = {});
+
+// Overlapping Allan variance at m = 2^{j−1} from a classical wavelet variance of the same rate
+// data: AV(m) = 2 ν̂²(τ_j = 2m) exactly, with the same M_j = N − 2m + 1 terms (MATHS 1.2). With the
+// default J this is the Stable32 octave grid (m ≤ N/4), at no cost beyond the one WV pass. No
+// intervals (dev_low/dev_high/edf are 0): call allan_variance for those.
+AllanResult allan_variance_from_wavelet(const WaveletVariance& wv);
 
 // Time deviation TDEV(τ) = τ·MDEV(τ)/√3 from a modified-Allan result (intervals scaled alike).
 AllanResult time_deviation(const AllanResult& modified);

@@ -1,0 +1,87 @@
+// Speed and memory of the variance module against a plain read pass over the same data.
+//   build/variance-rel/bench/variance_benchmark [N ...]   (default 1e6 1e7 1e8)
+// Each N runs in a forked child so that its peak RSS (getrusage ru_maxrss) is its own.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "latent/core/random.hpp"
+#include "latent/variance/allan_variance.hpp"
+#include "latent/variance/wavelet_variance.hpp"
+
+namespace {
+
+template <class F>
+double median_seconds(F&& f, int reps) {
+  std::vector<double> t;
+  for (int r = 0; r < reps; ++r) {
+    const auto a = std::chrono::steady_clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+volatile double sink = 0;
+
+void run(long n) {
+  std::vector<double> x(static_cast<std::size_t>(n));
+  latent::Rng(1).fill_normal(x);
+  const int reps = n >= 100000000 ? 3 : 5;
+  const double t_read = median_seconds(
+      [&] {
+        double s = 0;
+        for (double v : x) s += v;
+        sink = s;
+      },
+      reps);
+  const double t_wv =
+      median_seconds([&] { sink = latent::variance::wavelet_variance(x).variance[0]; }, reps);
+  latent::variance::AllanOptions ao;
+  ao.intervals = false;
+  const double t_av = median_seconds(
+      [&] { sink = latent::variance::allan_variance(x, 1.0, ao).variance[0]; }, reps);
+  const double t_both = median_seconds(
+      [&] {
+        const auto wv = latent::variance::wavelet_variance(x);
+        sink = latent::variance::allan_variance_from_wavelet(wv).variance[0];
+      },
+      reps);
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const double rss = static_cast<double>(ru.ru_maxrss) * 1024.0;
+  const double bytes = static_cast<double>(n) * sizeof(double);
+  std::printf("%10.0e %9.4f %9.4f %9.4f %9.4f %8.1f %8.1f %8.2f\n", static_cast<double>(n), t_read,
+              t_wv, t_av, t_both, (t_wv + t_av) / t_read, t_both / t_read, rss / bytes);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<long> ns;
+  for (int i = 1; i < argc; ++i) ns.push_back(static_cast<long>(std::atof(argv[i])));
+  if (ns.empty()) ns = {1000000, 10000000, 100000000};
+  std::printf(
+      "# median wall time [s]; read = one summing pass; (b+c)/a and d/a = ratios to it;\n"
+      "# targets: ratio <= 15, peak RSS / array bytes <= 2.2\n");
+  std::printf("%10s %9s %9s %9s %9s %8s %8s %8s\n", "N", "a:read", "b:WV", "c:AVoct", "d:WV+AV",
+              "(b+c)/a", "d/a", "RSS/arr");
+  for (long n : ns) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      run(n);
+      std::_Exit(0);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+  }
+  return 0;
+}
