@@ -1,5 +1,9 @@
 function(latent_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC 12 false positive on std::string concatenation at -O2/-O3 (GCC bug 105329).
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(LATENT_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
