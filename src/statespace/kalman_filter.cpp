@@ -81,6 +81,30 @@ bool diffuse_update(Observed o, Eigen::VectorXd& x, Eigen::MatrixXd& Pstar, Eige
   return true;
 }
 
+// Scalar observation, all observed: the Joseph update written for a rank-one gain,
+// P⁺ = P − K(Ph)ᵀ − (Ph)Kᵀ + F K Kᵀ (= (I − Kh)P(I − Kh)ᵀ + r K Kᵀ), without temporaries on the
+// heap.
+struct ScalarWork {
+  Eigen::VectorXd Ph, K;
+};
+
+bool scalar_update(Eigen::VectorXd& x, Eigen::MatrixXd& P, const Eigen::MatrixXd& H, double r,
+                   double z, ScalarWork& w, double& nu, double& F, double& ll) {
+  const auto h = H.row(0);
+  w.Ph.noalias() = P * h.transpose();
+  F = h.dot(w.Ph) + r;
+  if (!(F > 0.0)) return false;
+  nu = z - h.dot(x);
+  w.K = w.Ph / F;
+  x.noalias() += w.K * nu;
+  P.noalias() -= w.K * w.Ph.transpose();
+  P.noalias() -= w.Ph * w.K.transpose();
+  P.noalias() += F * w.K * w.K.transpose();
+  symmetrise(P);
+  ll = -0.5 * (kLog2Pi + std::log(F) + nu * nu / F);
+  return true;
+}
+
 }  // namespace
 
 FilterResult kalman_filter(const DiscreteModel& model, const Eigen::MatrixXd& Z,
@@ -132,14 +156,22 @@ FilterResult kalman_filter(const DiscreteModel& model, const Eigen::MatrixXd& Z,
     res.nis = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(T), std::nan(""));
   }
   KalmanFilter<> kf(x, P);
+  ScalarWork work;
+  Eigen::VectorXd nu(m);
+  Eigen::MatrixXd Qk = noise_cov(sys);
+  Eigen::MatrixXd tmp(n, n);
+  Eigen::VectorXd z(m);
   for (std::size_t k = 0; k < T; ++k) {
-    if (model.at) model.at(k, sys);
-    const Eigen::VectorXd z = Z.row(static_cast<Eigen::Index>(k)).transpose();
+    if (model.at) {
+      model.at(k, sys);
+      Qk = noise_cov(sys);
+    }
+    z = Z.row(static_cast<Eigen::Index>(k)).transpose();
     if (options.store) {
       res.x_pred.push_back(kf.x());
       res.P_pred.push_back(exact ? Eigen::MatrixXd(kf.P() + options.kappa * Pinf) : kf.P());
     }
-    Eigen::VectorXd nu = Eigen::VectorXd::Constant(m, std::nan(""));
+    nu.setConstant(std::nan(""));
     Eigen::MatrixXd S;
     const bool counted = static_cast<int>(k) >= burn_in;
     int observed = 0;
@@ -164,6 +196,23 @@ FilterResult kalman_filter(const DiscreteModel& model, const Eigen::MatrixXd& Z,
         exact = false;  // every diffuse direction has been resolved
         Pinf.setZero();
       }
+    } else if (observed == 1 && m == 1) {
+      double v = 0, F = 0, ll = 0;
+      if (!scalar_update(kf.x(), kf.P(), sys.H, sys.R(0, 0), z[0], work, v, F, ll)) {
+        res.status = Status::not_positive_definite;
+        res.message = fmt::format("innovation variance S = {} not positive at step {}", F, k);
+        return res;
+      }
+      nu[0] = v;
+      if (counted) {
+        res.loglik += ll;
+        ++res.loglik_steps;
+        ++res.observations;
+      }
+      if (options.store) {
+        S = Eigen::MatrixXd::Constant(1, 1, F);
+        res.nis[static_cast<Eigen::Index>(k)] = v * v / F;
+      }
     } else if (observed > 0) {
       const UpdateInfo info = kf.update(z, sys.H, sys.R);
       if (info.status != Status::ok) {
@@ -184,18 +233,22 @@ FilterResult kalman_filter(const DiscreteModel& model, const Eigen::MatrixXd& Z,
     if (options.store) {
       res.x_filt.push_back(kf.x());
       res.P_filt.push_back(exact ? Eigen::MatrixXd(kf.P() + options.kappa * Pinf) : kf.P());
-      res.innovation.push_back(std::move(nu));
+      res.innovation.push_back(nu);
       res.S.push_back(std::move(S));
       if (model.at || k == 0) res.Phi.push_back(sys.Phi);
     }
-    if (!kf.x().allFinite() || !kf.P().allFinite()) {
+    if (!std::isfinite(kf.x().sum() + kf.P().sum())) {
       res.status = Status::numerical_failure;
       res.message = fmt::format("non-finite state or covariance at step {}", k);
       return res;
     }
     // Predict to k+1 (also after the last observation, harmless, keeps the loop uniform).
     if (k + 1 < T) {
-      kf.predict(sys.Phi, noise_cov(sys));
+      kf.x() = sys.Phi * kf.x();
+      tmp.noalias() = sys.Phi * kf.P();
+      kf.P().noalias() = tmp * sys.Phi.transpose();
+      kf.P() += Qk;
+      symmetrise(kf.P());
       if (U.size() != 0) kf.x() += sys.B * U.row(static_cast<Eigen::Index>(k)).transpose();
       if (exact) Pinf = sys.Phi * Pinf * sys.Phi.transpose();
     }

@@ -147,8 +147,9 @@ TEST(Em, LocalLevelAndDrift) {
   const auto em2 = ss::fit_em(latent::SeriesView{y2, 1.0, "", ""}, Model::parse("DR+WN+AR1"));
   for (std::size_t i = 1; i < em2.loglik_trace.size(); ++i)
     EXPECT_GE(em2.loglik_trace[i], em2.loglik_trace[i - 1] - 1e-8) << i;
-  // ω is estimated with SE ≈ √(Var/Σt²) ≈ √(1.3/9e6) ≈ 3.8e-4: 4 SE = 1.5e-3.
-  EXPECT_NEAR(em2.theta[0], 0.01, 1.5e-3);
+  // ω is estimated with SE ≈ √(Var/Σt²) ≈ √(γ_lr/Σt²) with the long-run variance
+  // γ_lr = 1 + 0.1/(1 − 0.6)² = 1.625 and Σt² = 9e6: 4.2e-4, so 4 SE = 1.7e-3.
+  EXPECT_NEAR(em2.theta[0], 0.01, 1.7e-3);
 }
 
 TEST(Estimation, RejectsBadInput) {

@@ -19,6 +19,13 @@
 
 namespace latent::statespace {
 
+// P ← ½(P + Pᵀ) in place, without a temporary.
+template <typename Derived>
+void symmetrise(Eigen::MatrixBase<Derived>& P) {
+  for (Eigen::Index j = 0; j < P.cols(); ++j)
+    for (Eigen::Index i = j + 1; i < P.rows(); ++i) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
+}
+
 struct UpdateInfo {
   Status status = Status::ok;  // not_positive_definite if S (innovation covariance) is not SPD
   int observed = 0;            // number of observed (non-NaN) components used
@@ -57,7 +64,7 @@ class KalmanFilter {
     tmp_.noalias() = Phi * P_;
     P_.noalias() = tmp_ * Phi.transpose();
     P_ += Q;
-    P_ = 0.5 * (P_ + P_.transpose()).eval();
+    symmetrise(P_);
   }
 
   // Update with z (any NaN component is skipped). Joseph form, Cholesky of S.
@@ -114,7 +121,7 @@ class KalmanFilter {
     tmp_.noalias() = IKH * P_;
     P_.noalias() = tmp_ * IKH.transpose();
     P_.noalias() += K * R * K.transpose();
-    P_ = 0.5 * (P_ + P_.transpose()).eval();
+    symmetrise(P_);
     const auto& Lm = llt.matrixLLT();
     double log_det = 0.0;
     for (Eigen::Index i = 0; i < Lm.rows(); ++i) log_det += 2.0 * std::log(Lm(i, i));
