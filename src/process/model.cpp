@@ -261,7 +261,8 @@ std::string Model::to_string() const {
     const auto& c = *components_[k];
     std::size_t run = 1;
     if (!c.has_values()) {
-      while (k + run < components_.size() && !components_[k + run]->has_values() &&
+      // Runs are capped at 64, the largest repeat count the parser accepts.
+      while (run < 64 && k + run < components_.size() && !components_[k + run]->has_values() &&
              components_[k + run]->code() == c.code()) {
         ++run;
       }

@@ -52,6 +52,14 @@ TEST(ModelText, RoundTripIsBitIdentical) {
   EXPECT_EQ(back.to_string(), m.to_string());
 }
 
+TEST(ModelText, LongRunsPrintWithinTheRepeatLimit) {
+  const auto m = Model::parse("64*GM+64*GM+3*GM");
+  ASSERT_EQ(m.size(), 131u);
+  EXPECT_EQ(m.to_string(), "64*GM+64*GM+3*GM");
+  EXPECT_EQ(Model::parse(m.to_string()).size(), 131u);
+  EXPECT_THROW(Model::parse("64*WN+64*WN+64*WN+64*WN+WN"), InvalidArgument);  // > 256
+}
+
 TEST(ModelText, ParameterNames) {
   const auto m = Model::parse("WN+GM+AR1+GM");
   const std::vector<std::string> expected = {"WN.sigma2",      "GM[1].beta", "GM[1].sigma2_gm",
