@@ -76,6 +76,32 @@ constexpr double kGLw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458
                             0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
                             0.2223810344533745, 0.1012285362903763};
 
+// Long-run variance S_X(0) = Σ_h γ_X(h) of the stationary components (0 for RW/DR, which the
+// increment spectrum covers; QN is over-differenced: 0).
+double long_run_variance(const process::Model& model) {
+  double s = 0;
+  for (std::size_t k = 0; k < model.size(); ++k) {
+    const auto& p = model[k];
+    const std::string code(p.code());
+    if (code == "WN") {
+      s += param(p, "sigma2");
+    } else if (code == "AR1") {
+      const double phi = param(p, "phi");
+      s += param(p, "sigma2") / ((1 - phi) * (1 - phi));
+    } else if (code == "GM") {
+      const double phi = std::exp(-param(p, "beta") / p.rate_hz());
+      s += param(p, "sigma2_gm") * (1 + phi) / (1 - phi);
+    } else if (code == "MA1") {
+      const double th = param(p, "theta");
+      s += param(p, "sigma2") * (1 + th) * (1 + th);
+    } else if (code == "ARMA11") {
+      const double phi = param(p, "phi"), th = param(p, "theta");
+      s += param(p, "sigma2") * (1 + th) * (1 + th) / ((1 - phi) * (1 - phi));
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 double increment_spectrum(const process::Model& model, double f) {
@@ -146,6 +172,7 @@ Eigen::MatrixXd wv_covariance_spectral(const process::Model& model, int levels, 
   }
   const double S0 = increment_spectrum(model, 0.0);
   const double omega = model.increment_mean();
+  const double lrv = omega != 0.0 ? long_run_variance(model) : 0.0;
   Eigen::MatrixXd V(J, J);
   for (int j = 0; j < J; ++j) {
     for (int k = j; k < J; ++k) {
@@ -155,6 +182,16 @@ Eigen::MatrixXd wv_covariance_spectral(const process::Model& model, int levels, 
       // Drift: E[W_j] = ω Σg = ω τ_j/4; G_j(0) = τ_j/4.
       const double mu_j = omega * tau(j) / 4, mu_k = omega * tau(k) / 4;
       v += 4 * mu_j * mu_k * (tau(j) / 4) * (tau(k) / 4) * S0 / Mx;
+      // Drift × stationary noise: Σ_t W_{j,t} telescopes to Σ_a g_a (X_{N−1−a} − X_{τ−2−a}), so
+      // Var(mean W_j) is O(τ/M²), not 0 as S_D(0) = 0 would say; at the large scales where DR
+      // dominates this term dominates Var(ν̂). For a short-range X: Cov(ΣW_j, ΣW_k) ≈
+      // 2 S_X(0) Σ_a g^j_a g^k_a, with Σ g^j g^k = m_j τ_j/(4 τ_k) (j < k) and m(2m² + 1)/(3τ²)
+      // (j = k) for the triangle filters.
+      if (lrv > 0) {
+        const double P = j == k ? m(j) * (2 * m(j) * m(j) + 1) / (3 * tau(j) * tau(j))
+                                : m(j) * tau(j) / (4 * tau(k));
+        v += 4 * mu_j * mu_k * 2 * lrv * P / (M(j) * M(k));
+      }
       V(j, k) = V(k, j) = v;
     }
   }

@@ -1,0 +1,79 @@
+// GMWM timings (brief "issue 3"), as ratios against a baseline measured in the same process:
+//  - WN+RW+3*GM, optimal Ω + asymptotic intervals at N = 1e7, against the WV alone (target < 2×);
+//  - B = 100 parametric-bootstrap intervals at N = 1e6 (target < 10 s on 2 cores).
+// Run: build/<dir>/bench/gmwm_benchmark (preset release).
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <vector>
+
+#include "latent/gmwm/fit.hpp"
+#include "latent/process/model.hpp"
+#include "latent/variance/wavelet_variance.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const std::vector<double>& series(std::size_t n) {
+  static std::vector<double> x;
+  if (x.size() != n) {
+    const auto m = latent::process::Model::parse(
+        "WN(sigma2=1)+RW(gamma2=1e-7)+GM(beta=0.5,sigma2_gm=0.2)+GM(beta=0.02,sigma2_gm=0.1)+"
+        "GM(beta=0.0005,sigma2_gm=0.05)");
+    x.assign(n, 0.0);
+    m.simulate(2024, x);
+  }
+  return x;
+}
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+void BM_GmwmOptimalVsWv(benchmark::State& state) {
+  const auto& x = series(static_cast<std::size_t>(state.range(0)));
+  const auto model = latent::process::Model::parse("WN+RW+3*GM");
+  latent::gmwm::Options opt;
+  opt.weights = latent::gmwm::Weights::optimal;
+  opt.ci = latent::gmwm::Intervals::asymptotic;
+  double wv_s = 0, fit_s = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    auto wv = latent::variance::wavelet_variance(x);
+    benchmark::DoNotOptimize(wv.variance.data());
+    const auto t1 = Clock::now();
+    auto f = latent::gmwm::fit(x, model, opt, 1.0);
+    benchmark::DoNotOptimize(f.objective);
+    const auto t2 = Clock::now();
+    wv_s += seconds(t0, t1);
+    fit_s += seconds(t1, t2);
+    state.SetIterationTime(seconds(t1, t2));
+  }
+  state.counters["wv_s"] = wv_s / static_cast<double>(state.iterations());
+  state.counters["fit_s"] = fit_s / static_cast<double>(state.iterations());
+  state.counters["ratio_fit_to_wv"] = fit_s / wv_s;
+}
+BENCHMARK(BM_GmwmOptimalVsWv)
+    ->Arg(10000000)
+    ->Iterations(3)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond);
+
+void BM_GmwmBootstrapIntervals(benchmark::State& state) {
+  const auto& x = series(static_cast<std::size_t>(state.range(0)));
+  const auto model = latent::process::Model::parse("WN+RW+3*GM");
+  latent::gmwm::Options opt;
+  opt.ci = latent::gmwm::Intervals::bootstrap;
+  opt.bootstrap_replicates = 100;
+  opt.seed = 1;
+  for (auto _ : state) {
+    auto f = latent::gmwm::fit(x, model, opt, 1.0);
+    benchmark::DoNotOptimize(f.objective);
+  }
+}
+BENCHMARK(BM_GmwmBootstrapIntervals)->Arg(1000000)->Iterations(1)->Unit(benchmark::kSecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
