@@ -70,7 +70,20 @@ OptimiseResult optimise(process::Model& model, std::span<const double> taus,
   ceres::Problem::Options popt;
   popt.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(popt);
-  problem.AddResidualBlock(new WvCost(model, taus, nu_hat, R), nullptr, x.data());
+  auto* cost = new WvCost(model, taus, nu_hat, R);
+  // Ceres logs an error through glog when the start cannot be evaluated, and the library never
+  // prints: check the start here and report it instead.
+  {
+    std::vector<double> r(static_cast<std::size_t>(R.rows()));
+    const double* params[] = {x.data()};
+    if (!cost->Evaluate(params, r.data(), nullptr)) {
+      delete cost;
+      out.usable = false;
+      out.termination = "the starting point cannot be evaluated";
+      return out;
+    }
+  }
+  problem.AddResidualBlock(cost, nullptr, x.data());
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = max_iterations;
