@@ -34,6 +34,13 @@ struct UpdateInfo {
   double loglik = 0.0;         // −½ (m ln 2π + ln|S| + νᵀS⁻¹ν); 0 when nothing observed
 };
 
+// GCC 12 reports a false -Warray-bounds inside Eigen's vectorised copies of 1×1 fixed-size
+// matrices (SSE loads of a 16-byte packet from an 8-byte object that Eigen never reads past);
+// silenced for this class only so that release builds with -Werror accept KalmanFilter<N, 1>.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
+#endif
 template <int N = Eigen::Dynamic, int M = Eigen::Dynamic>
 class KalmanFilter {
  public:
@@ -107,14 +114,32 @@ class KalmanFilter {
     const Eigen::Matrix<double, Mz, 1> nu = z - H * x_;
     const Eigen::Matrix<double, Mz, N> HP = H * P_;
     SType S = HP * H.transpose() + R;
-    S = 0.5 * (S + S.transpose()).eval();
-    Eigen::LLT<SType> llt(S);
-    if (llt.info() != Eigen::Success || !(S.diagonal().array() > 0.0).all()) {
-      info.status = Status::not_positive_definite;
-      return info;
+    GainType K;
+    double log_det = 0.0;
+    if constexpr (Mz == 1) {
+      // Scalar innovation: plain division (also avoids a GCC 12 -Warray-bounds false positive
+      // on Eigen's 1×1 LLT).
+      const double s = S(0, 0);
+      if (!(s > 0.0)) {
+        info.status = Status::not_positive_definite;
+        return info;
+      }
+      K = HP.transpose() / s;
+      log_det = std::log(s);
+      info.nis = nu(0) * nu(0) / s;
+    } else {
+      symmetrise(S);
+      Eigen::LLT<SType> llt(S);
+      if (llt.info() != Eigen::Success || !(S.diagonal().array() > 0.0).all()) {
+        info.status = Status::not_positive_definite;
+        return info;
+      }
+      // K = P Hᵀ S⁻¹ = (S⁻¹ H P)ᵀ since P and S are symmetric (MATHS 5.3).
+      K = llt.solve(HP).transpose();
+      const auto& Lm = llt.matrixLLT();
+      for (Eigen::Index i = 0; i < Lm.rows(); ++i) log_det += 2.0 * std::log(Lm(i, i));
+      info.nis = llt.matrixL().solve(nu).squaredNorm();
     }
-    // K = P Hᵀ S⁻¹ = (S⁻¹ H P)ᵀ since P and S are symmetric (MATHS 5.3).
-    const GainType K = llt.solve(HP).transpose();
     x_ += K * nu;
     // Joseph form P⁺ = (I − KH)P⁻(I − KH)ᵀ + KRKᵀ keeps P⁺ symmetric positive semi-definite.
     const Matrix IKH = Matrix::Identity(x_.size(), x_.size()) - K * H;
@@ -122,10 +147,6 @@ class KalmanFilter {
     P_.noalias() = tmp_ * IKH.transpose();
     P_.noalias() += K * R * K.transpose();
     symmetrise(P_);
-    const auto& Lm = llt.matrixLLT();
-    double log_det = 0.0;
-    for (Eigen::Index i = 0; i < Lm.rows(); ++i) log_det += 2.0 * std::log(Lm(i, i));
-    info.nis = llt.matrixL().solve(nu).squaredNorm();
     info.log_det_S = log_det;
     info.loglik = -0.5 * (static_cast<double>(nu.size()) * std::log(2.0 * std::numbers::pi) +
                           log_det + info.nis);
@@ -140,6 +161,10 @@ class KalmanFilter {
   SubVector nu_;
   SubCov S_;
 };
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // How the initial state enters the likelihood (MATHS 5.3).
 enum class Initialisation {
