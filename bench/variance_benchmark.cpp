@@ -74,6 +74,7 @@ int main(int argc, char** argv) {
       "# targets: ratio <= 15, peak RSS / array bytes <= 2.2\n");
   std::printf("%10s %9s %9s %9s %9s %8s %8s %8s\n", "N", "a:read", "b:WV", "c:AVoct", "d:WV+AV",
               "(b+c)/a", "d/a", "RSS/arr");
+  std::fflush(stdout);  // or the children print the header again
   for (long n : ns) {
     const pid_t pid = fork();
     if (pid == 0) {

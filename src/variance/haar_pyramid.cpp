@@ -10,17 +10,16 @@ namespace {
 
 constexpr std::int64_t kBlock = 2048;  // samples per block: the small levels stay in L1/L2
 
-// Sum of squares with four partial sums (lets the compiler pipeline; also halves rounding growth).
-double sum_sq_half_diff(const double* __restrict cur, const double* __restrict prev,
-                        double* __restrict out, std::int64_t from, std::int64_t len) {
-  double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+// One level over one block: prev[i] = V_{j−1, t−m}, cur[i] = V_{j−1, t}; writes V_j into out and
+// returns Σ W² over i ≥ from. Four partial sums let the compiler pipeline and vectorise.
+double level_block(const double* __restrict cur, const double* __restrict prev,
+                   double* __restrict out, std::int64_t from, std::int64_t len) {
   std::int64_t i = 0;
   for (; i < from && i < len; ++i) out[i] = 0.5 * (cur[i] + prev[i]);
+  double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
   for (; i + 4 <= len; i += 4) {
-    const double w0 = 0.5 * (cur[i] - prev[i]);
-    const double w1 = 0.5 * (cur[i + 1] - prev[i + 1]);
-    const double w2 = 0.5 * (cur[i + 2] - prev[i + 2]);
-    const double w3 = 0.5 * (cur[i + 3] - prev[i + 3]);
+    const double w0 = cur[i] - prev[i], w1 = cur[i + 1] - prev[i + 1];
+    const double w2 = cur[i + 2] - prev[i + 2], w3 = cur[i + 3] - prev[i + 3];
     out[i] = 0.5 * (cur[i] + prev[i]);
     out[i + 1] = 0.5 * (cur[i + 1] + prev[i + 1]);
     out[i + 2] = 0.5 * (cur[i + 2] + prev[i + 2]);
@@ -31,11 +30,11 @@ double sum_sq_half_diff(const double* __restrict cur, const double* __restrict p
     a3 += w3 * w3;
   }
   for (; i < len; ++i) {
-    const double w = 0.5 * (cur[i] - prev[i]);
+    const double w = cur[i] - prev[i];
     out[i] = 0.5 * (cur[i] + prev[i]);
     a0 += w * w;
   }
-  return (a0 + a1) + (a2 + a3);
+  return 0.25 * ((a0 + a1) + (a2 + a3));  // W = ½(cur − prev)
 }
 
 }  // namespace
@@ -68,7 +67,6 @@ HaarSums haar_modwt_sums(std::span<const double> x, int levels) {
   std::vector<double> rings(static_cast<std::size_t>(ring_offset[levels]), 0.0);
   std::vector<double> cur(kBlock), nxt(kBlock), tmp(2 * kBlock);
   std::vector<long double> totals(levels, 0.0L);
-  std::vector<double> prev_buf(kBlock);
 
   for (std::int64_t c = 0; c < n; c += kBlock) {
     const std::int64_t len = std::min(kBlock, n - c);
@@ -81,17 +79,24 @@ HaarSums haar_modwt_sums(std::span<const double> x, int levels) {
       double s = 0;
       if (m >= kBlock) {
         // Ring slot t mod m holds V_{j−1, t−m}; c and m are multiples of kBlock, so the slice of
-        // this block is contiguous.
+        // this block is contiguous. Read it as `prev`, then overwrite it with this block.
         double* slice = ring + (c & (m - 1));
-        std::copy(slice, slice + len, prev_buf.data());
+        s = level_block(cur.data(), slice, nxt.data(), from, len);
         std::copy(cur.data(), cur.data() + len, slice);
-        s = sum_sq_half_diff(cur.data(), prev_buf.data(), nxt.data(), from, len);
       } else {
-        // Small lag: the previous values are the last m of the ring, then this block.
-        std::copy(ring, ring + m, tmp.data());
-        std::copy(cur.data(), cur.data() + len, tmp.data() + m);
-        s = sum_sq_half_diff(cur.data(), tmp.data(), nxt.data(), from, len);
-        std::copy(tmp.data() + len, tmp.data() + len + m, ring);
+        // Small lag: prev is the ring (last m values of V_{j−1}) for i < m, then this block.
+        const std::int64_t head = std::min(m, len);
+        s = level_block(cur.data(), ring, nxt.data(), from, head);
+        if (len > m)
+          s += level_block(cur.data() + m, cur.data(), nxt.data() + m,
+                           std::max<std::int64_t>(from - m, 0), len - m);
+        if (len >= m) {
+          std::copy(cur.data() + len - m, cur.data() + len, ring);
+        } else {  // partial last block shorter than m: shift the ring
+          std::copy(ring + len, ring + m, tmp.data());
+          std::copy(cur.data(), cur.data() + len, tmp.data() + (m - len));
+          std::copy(tmp.data(), tmp.data() + m, ring);
+        }
       }
       totals[j - 1] += s;
       std::swap(cur, nxt);
