@@ -46,7 +46,7 @@ latent_module(io DEPS latent::core nlohmann_json::nlohmann_json yaml-cpp ZLIB::Z
 latent_module(process DEPS latent::core)
 latent_module(variance DEPS latent::core)
 latent_module(gmwm DEPS latent::process latent::variance Ceres::ceres)
-latent_module(statespace DEPS latent::process)
+latent_module(statespace DEPS latent::process fmt::fmt)
 
 add_library(latent INTERFACE)
 add_library(latent::latent ALIAS latent)

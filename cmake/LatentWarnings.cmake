@@ -2,7 +2,8 @@ function(latent_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     # GCC 12 false positive on std::string concatenation at -O2/-O3 (GCC bug 105329).
-    target_compile_options(${target} PRIVATE -Wno-restrict)
+    # Also its -Warray-bounds false positives on Eigen fixed-size 1×1 products (GCC bug 106247).
+    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-array-bounds)
   endif()
   if(LATENT_WERROR)
     target_compile_options(${target} PRIVATE -Werror)

@@ -20,8 +20,8 @@ int main(int argc, char** argv) {
   register_allan_command(app);
   register_wv_command(app);
   register_simulate_command(app);
-  // fit: registered when the gmwm module lands
-  // kf: registered when the statespace module lands
+  register_fit_command(app);
+  register_kf_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,14 +1,25 @@
 #pragma once
-// A model given on the command line: text, or @FILE holding the text (as written by --model-out).
+// A model given on the command line: text, or @FILE as written by `latent fit --model-out`.
+// A model file holds one model per non-comment line, either bare ("WN(...)+RW(...)") or named
+// ("gyro_x: WN(...)+RW(...)"); '#' starts a comment line.
 #include <string>
+#include <vector>
 
 #include "latent/process/model.hpp"
 
 namespace latent::cli {
 
-// Returns the model text of `arg`: the argument itself, or the content of FILE for "@FILE"
-// (lines starting with '#' are comments; lines are joined with '+'-aware concatenation).
-std::string model_text(const std::string& arg);
-process::Model parse_model_arg(const std::string& arg);
+struct NamedModelText {
+  std::string name;  // empty for a bare line
+  std::string text;
+};
+
+// The entries of `arg`: the argument itself (one unnamed entry), or the lines of FILE for "@FILE".
+std::vector<NamedModelText> model_texts(const std::string& arg);
+// Parses text; InvalidArgument messages name the text.
+process::Model parse_model_text(const std::string& text);
+// Exactly one model: the argument, or the single entry of @FILE, or (when the file has several)
+// the entry named `column`. Throws InvalidArgument otherwise.
+process::Model parse_model_arg(const std::string& arg, const std::string& column = "");
 
 }  // namespace latent::cli

@@ -57,24 +57,39 @@ void run(const SimulateArgs& a) {
     throw UsageError(
         fmt::format("--units has {} unit(s) for {} model(s)", units.size(), a.models.size()));
 
+  // Each --model is one column; an @FILE with several (named) models gives one column each.
   std::vector<process::Model> models;
-  for (const auto& text : a.models) {
-    process::Model m = parse_model_arg(text);
-    if (!m.has_values())
-      throw InvalidArgument("--model '" + m.to_string() +
-                            "': every parameter needs a value to simulate, e.g. "
-                            "\"WN(sigma2=1e-4)+RW(gamma2=1e-9)\"");
-    m.set_rate_hz(a.rate_hz);
-    models.push_back(std::move(m));
+  std::vector<std::string> file_names;
+  for (const auto& arg : a.models) {
+    for (const auto& entry : model_texts(arg)) {
+      process::Model m = parse_model_text(entry.text);
+      if (!m.has_values())
+        throw InvalidArgument("--model '" + m.to_string() +
+                              "': every parameter needs a value to simulate, e.g. "
+                              "\"WN(sigma2=1e-4)+RW(gamma2=1e-9)\"");
+      m.set_rate_hz(a.rate_hz);
+      models.push_back(std::move(m));
+      file_names.push_back(entry.name);
+    }
   }
+  if (!names.empty() && names.size() != models.size())
+    throw UsageError(
+        fmt::format("--names has {} name(s) for {} model(s)", names.size(), models.size()));
+  if (!units.empty() && units.size() != models.size() && units.size() != 1)
+    throw UsageError(
+        fmt::format("--units has {} unit(s) for {} model(s)", units.size(), models.size()));
 
   io::Table table;
   std::vector<std::string> column_names;
   const auto t0 = std::chrono::steady_clock::now();
   const auto n = static_cast<std::size_t>(a.n);
   for (std::size_t c = 0; c < models.size(); ++c) {
-    const std::string name =
-        names.empty() ? (models.size() == 1 ? "x" : fmt::format("x{}", c)) : names[c];
+    std::string name = models.size() == 1 ? "x" : fmt::format("x{}", c);
+    if (!names.empty()) {
+      name = names[c];
+    } else if (!file_names[c].empty()) {
+      name = file_names[c];
+    }
     const std::string unit = units.empty() ? "" : units[units.size() == 1 ? 0 : c];
     // Column c draws from stream c of the master seed, so adding columns never changes earlier
     // ones.

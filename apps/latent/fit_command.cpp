@@ -1,0 +1,290 @@
+// latent fit FILE --model TEXT: estimate a latent error model per column (GMWM, or MLE/EM through
+// the Kalman filter), with intervals in per-sample and engineering units.
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <mutex>
+
+#include <fmt/core.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "fit_report.hpp"
+#include "latent/core/error.hpp"
+#include "latent/core/units.hpp"
+#include "latent/gmwm/fit.hpp"
+#include "latent/io/atomic_file.hpp"
+#include "latent/io/kalibr.hpp"
+#include "latent/statespace/em.hpp"
+#include "latent/statespace/mle.hpp"
+#include "model_arg.hpp"
+#include "text_table.hpp"
+
+namespace latent::cli {
+namespace {
+
+struct FitArgs {
+  std::string model;
+  std::string method = "gmwm";
+  std::string weights = "diagonal";
+  std::string ci = "asymptotic";
+  int bootstrap_replicates = 100;
+  bool robust = false;
+  double eff = 0.6;
+  std::string levels;
+  std::string start;
+  std::uint64_t seed = 1;
+  bool imu_constraints = false;
+  double confidence = 0.95;
+  std::string kalibr;
+  std::string rostopic = "/imu0";
+  std::string model_out;
+  int threads = 0;
+};
+
+gmwm::Options gmwm_options(const FitArgs& a) {
+  gmwm::Options o;
+  if (a.weights == "diagonal")
+    o.weights = gmwm::Weights::diagonal;
+  else if (a.weights == "optimal")
+    o.weights = gmwm::Weights::optimal;
+  else if (a.weights == "bootstrap")
+    o.weights = gmwm::Weights::bootstrap;
+  else if (a.weights == "identity")
+    o.weights = gmwm::Weights::identity;
+  if (a.ci == "asymptotic")
+    o.ci = gmwm::Intervals::asymptotic;
+  else if (a.ci == "bootstrap")
+    o.ci = gmwm::Intervals::bootstrap;
+  else
+    o.ci = gmwm::Intervals::none;
+  o.bootstrap_replicates = a.bootstrap_replicates;
+  o.alpha = 1.0 - a.confidence;
+  o.robust = a.robust;
+  o.efficiency = a.eff;
+  o.seed = a.seed;
+  o.imu_constraints = a.imu_constraints;
+  o.threads = a.threads;
+  if (!a.levels.empty()) {
+    // "A-B" (1-based, inclusive) or "B" (levels 1..B).
+    int lo = 1, hi = 0;
+    const auto dash = a.levels.find('-');
+    try {
+      if (dash == std::string::npos) {
+        hi = std::stoi(a.levels);
+      } else {
+        lo = std::stoi(a.levels.substr(0, dash));
+        hi = std::stoi(a.levels.substr(dash + 1));
+      }
+    } catch (const std::exception&) {
+      lo = hi = 0;
+    }
+    if (lo < 1 || hi < lo)
+      throw UsageError("--levels " + a.levels + ": expected B or A-B with 1 ≤ A ≤ B (1-based)");
+    o.first_level = lo;
+    o.last_level = hi;
+  }
+  return o;
+}
+
+void check_args(const FitArgs& a) {
+  if (!(a.confidence > 0.0 && a.confidence < 1.0))
+    throw UsageError("--confidence " + num(a.confidence) + ": expected a value in (0, 1)");
+  if (a.method != "gmwm") {
+    if (a.robust) throw UsageError("--robust applies to --method gmwm only");
+    if (a.weights != "diagonal" || a.ci != "asymptotic" || !a.levels.empty())
+      throw UsageError("--weights, --ci and --levels apply to --method gmwm only");
+  }
+  if (a.bootstrap_replicates < 10)
+    throw UsageError("--bootstrap-replicates " + std::to_string(a.bootstrap_replicates) +
+                     ": expected at least 10");
+}
+
+ColumnFit fit_column(const Series& s, const FitArgs& a) {
+  process::Model model = parse_model_arg(a.model, s.name);
+  const bool with_start = !a.start.empty();
+  if (with_start) {
+    process::Model start = parse_model_arg(a.start, s.name);
+    if (start.to_string().empty() || !start.has_values())
+      throw InvalidArgument("--start '" + start.to_string() + "': every parameter needs a value");
+    model = std::move(start);
+  }
+  if (a.method == "gmwm") {
+    gmwm::Options o = gmwm_options(a);
+    o.use_start = with_start;
+    return from_gmwm(s, gmwm::fit(s.view(), model, o));
+  }
+  if (a.method == "mle") {
+    statespace::MleOptions o;
+    o.confidence = a.confidence;
+    return from_mle(s, statespace::fit_mle(s.view(), model, o));
+  }
+  statespace::EmOptions o;
+  return from_em(s, statespace::fit_em(s.view(), model, o));
+}
+
+// SI factor for a rate unit of a gyro (→ rad/s) or an accelerometer (→ m/s²).
+double si_factor(const std::string& unit, bool gyro, const std::string& column) {
+  std::string u = unit;
+  std::erase(u, ' ');
+  if (gyro) {
+    if (u == "rad/s" || u.empty()) return 1.0;
+    if (u == "deg/s" || u == "°/s" || u == "dps") return units::deg_to_rad;
+    if (u == "deg/h" || u == "°/h") return units::deg_to_rad / 3600.0;
+  } else {
+    if (u == "m/s^2" || u == "m/s²" || u == "m/s2" || u.empty()) return 1.0;
+    if (u == "g") return units::g0;
+    if (u == "mg") return units::g0 * 1e-3;
+  }
+  throw InvalidArgument("--kalibr: column '" + column + "' has unit '" + unit + "'; expected " +
+                        (gyro ? "rad/s, deg/s or deg/h" : "m/s^2, g or mg"));
+}
+
+void write_kalibr(const FitArgs& a, const std::vector<Series>& cols,
+                  const std::vector<ColumnFit>& fits) {
+  io::KalibrImu imu;
+  imu.rostopic = a.rostopic;
+  int gyros = 0, accels = 0;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    std::string name = cols[c].name;
+    std::transform(name.begin(), name.end(), name.begin(), ::tolower);
+    const bool gyro = name.starts_with("gyr") || name.starts_with("w") || name.find("omega") == 0;
+    const bool accel = name.starts_with("acc") || name.starts_with("a_") || name.starts_with("f_");
+    if (!gyro && !accel) continue;
+    const double k = si_factor(cols[c].unit, gyro, cols[c].name);
+    if (cols[c].unit.empty())
+      fmt::print(stderr, "latent: warning: --kalibr: column '{}' has no unit; assuming {}\n",
+                 cols[c].name, gyro ? "rad/s" : "m/s^2");
+    const auto nd = fits[c].white_noise_density();
+    const auto rw = fits[c].random_walk_density();
+    if (!nd || !rw)
+      throw InvalidArgument("--kalibr: the model of column '" + cols[c].name +
+                            "' needs a WN and a RW component (Kalibr's noise density and random "
+                            "walk)");
+    // Kalibr takes one value for the three axes: the largest (most conservative) one.
+    if (gyro) {
+      imu.gyroscope_noise_density = std::max(imu.gyroscope_noise_density, *nd * k);
+      imu.gyroscope_random_walk = std::max(imu.gyroscope_random_walk, *rw * k);
+      ++gyros;
+    } else {
+      imu.accelerometer_noise_density = std::max(imu.accelerometer_noise_density, *nd * k);
+      imu.accelerometer_random_walk = std::max(imu.accelerometer_random_walk, *rw * k);
+      ++accels;
+    }
+    imu.update_rate = cols[c].rate_hz;
+  }
+  if (gyros == 0 || accels == 0)
+    throw InvalidArgument(fmt::format(
+        "--kalibr: needs gyroscope and accelerometer columns (names starting with 'gyro' and "
+        "'acc'); found {} gyro and {} accel column(s)",
+        gyros, accels));
+  io::write_kalibr_imu_yaml(a.kalibr, imu);
+}
+
+void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
+  check_args(a);
+  // Parse the model once up front so that a bad model text fails before any reading.
+  if (a.model.empty() || a.model[0] != '@') (void)parse_model_text(a.model);
+  const io::SeriesFile f = load_input(in);
+  const auto& cols = f.series;
+  std::vector<ColumnFit> fits(cols.size());
+  std::vector<std::exception_ptr> errors(cols.size());
+  std::mutex print_mutex;
+  // Columns are independent: fit them in parallel (each fit is deterministic given its seed).
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    try {
+      fits[c] = fit_column(cols[c], a);
+      std::lock_guard<std::mutex> lock(print_mutex);
+      fmt::print(stderr, "latent: fitted '{}' ({} samples) by {} in {} s: {}\n", cols[c].name,
+                 cols[c].size(), a.method, num(fits[c].elapsed_s, 3), fits[c].status_text());
+    } catch (...) {
+      errors[c] = std::current_exception();
+    }
+  }
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  nlohmann::json j;
+  j["file"] = in.path;
+  j["method"] = a.method;
+  j["model"] = a.model;
+  j["settings"] = {{"weights", a.weights},
+                   {"ci", a.ci},
+                   {"bootstrap_replicates", a.bootstrap_replicates},
+                   {"robust", a.robust},
+                   {"efficiency", a.eff},
+                   {"levels", a.levels},
+                   {"seed", a.seed},
+                   {"confidence", a.confidence},
+                   {"imu_constraints", a.imu_constraints}};
+  for (const auto& fc : fits) j["columns"].push_back(fc.json);
+
+  // Every output is checked before any is written, and each is written atomically.
+  if (!a.model_out.empty()) {
+    std::string text = "# fitted by latent fit --method " + a.method + " on " + in.path + "\n";
+    for (std::size_t c = 0; c < fits.size(); ++c)
+      text += (fits.size() > 1 ? cols[c].name + ": " : "") + fits[c].model_text + "\n";
+    io::write_atomically(a.model_out, text);
+  }
+  if (!a.kalibr.empty()) write_kalibr(a, cols, fits);
+  auto csv = [&] { return fits_csv(fits); };
+  auto table = [&] {
+    for (std::size_t c = 0; c < fits.size(); ++c) {
+      print_fit(fits[c], a.confidence);
+      if (c + 1 < fits.size()) fmt::print("\n");
+    }
+  };
+  emit(out, j, csv, table);
+  for (const auto& fc : fits) {
+    if (fc.failed()) throw EstimationFailed("column '" + fc.column + "': " + fc.status_text());
+  }
+}
+
+}  // namespace
+}  // namespace latent::cli
+
+void register_fit_command(CLI::App& app) {
+  using namespace latent::cli;
+  auto* cmd = app.add_subcommand(
+      "fit",
+      "Fit a latent error model per column: GMWM (default), or MLE / EM via a Kalman filter");
+  auto in = std::make_shared<InputArgs>();
+  auto a = std::make_shared<FitArgs>();
+  auto out = std::make_shared<OutputArgs>();
+  add_input_args(*cmd, *in);
+  cmd->add_option("--model", a->model,
+                  "Model text, e.g. \"WN+RW+3*GM\" (values ignored unless --start), or @FILE")
+      ->required();
+  cmd->add_option("--method", a->method, "gmwm | mle | em")
+      ->check(CLI::IsMember({"gmwm", "mle", "em"}))
+      ->capture_default_str();
+  cmd->add_option("--weights", a->weights, "GMWM weighting Ω: diagonal | optimal | bootstrap")
+      ->check(CLI::IsMember({"diagonal", "optimal", "bootstrap", "identity"}))
+      ->capture_default_str();
+  cmd->add_option("--ci", a->ci, "Intervals: asymptotic | bootstrap | none")
+      ->check(CLI::IsMember({"asymptotic", "bootstrap", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--bootstrap-replicates", a->bootstrap_replicates,
+                  "B for bootstrap weights/intervals")
+      ->capture_default_str();
+  cmd->add_flag("--robust", a->robust, "Robust GMWM (biweight wavelet variance)");
+  cmd->add_option("--eff", a->eff, "Gaussian efficiency of the robust WV")->capture_default_str();
+  cmd->add_option("--levels", a->levels, "Fit WV levels B or A-B only (1-based)");
+  cmd->add_option("--start", a->start, "Starting values: model text with values, or @FILE");
+  cmd->add_option("--seed", a->seed, "Seed of every random stream (bootstrap)")
+      ->capture_default_str();
+  cmd->add_flag("--imu-constraints", a->imu_constraints, "AR1/MA1 coefficients in (0, 1)");
+  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals")
+      ->capture_default_str();
+  cmd->add_option("--kalibr", a->kalibr,
+                  "Write a Kalibr imu.yaml (needs gyro*/acc* columns and WN+RW in the model)");
+  cmd->add_option("--rostopic", a->rostopic, "rostopic written into the Kalibr imu.yaml")
+      ->capture_default_str();
+  cmd->add_option("--model-out", a->model_out,
+                  "Write the fitted model text (accepted by simulate --model @FILE)");
+  cmd->add_option("--threads", a->threads, "OpenMP threads for the bootstrap (0 = all)");
+  add_output_args(*cmd, *out, "the fits");
+  cmd->callback([in, a, out] { run(*in, *a, *out); });
+}

@@ -1,0 +1,339 @@
+#include "fit_report.hpp"
+
+#include <cmath>
+#include <map>
+
+#include <fmt/core.h>
+
+#include "latent/core/distributions.hpp"
+#include "text_table.hpp"
+
+namespace latent::cli {
+namespace {
+
+std::vector<double> vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+nlohmann::json mat(const Eigen::MatrixXd& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    std::vector<double> row(static_cast<std::size_t>(m.cols()));
+    for (Eigen::Index k = 0; k < m.cols(); ++k) row[static_cast<std::size_t>(k)] = m(i, k);
+    j.push_back(row);
+  }
+  return j;
+}
+
+// "GM[2]" style labels per component of the model.
+std::vector<std::string> labels(const process::Model& m) {
+  std::map<std::string, int> count, seen;
+  for (std::size_t k = 0; k < m.size(); ++k) ++count[std::string(m[k].code())];
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const std::string c(m[k].code());
+    out.push_back(count[c] > 1 ? fmt::format("{}[{}]", c, ++seen[c]) : c);
+  }
+  return out;
+}
+
+std::string substitute_unit(std::string u, const std::string& signal) {
+  const std::string mark = "◇";
+  const std::string rep =
+      signal.empty() ? "unit"
+                     : (signal.find('/') != std::string::npos ? "(" + signal + ")" : signal);
+  for (auto p = u.find(mark); p != std::string::npos; p = u.find(mark, p + rep.size()))
+    u.replace(p, mark.size(), rep);
+  return u;
+}
+
+// Engineering values of a fitted model with delta-method SE from Cov(θ̂) (NaN-free only).
+std::vector<EngRow> engineering_rows(const process::Model& m, const std::string& unit,
+                                     const Eigen::MatrixXd& cov, double confidence) {
+  std::vector<EngRow> out;
+  const auto lab = labels(m);
+  const double z = normal_quantile(0.5 + confidence / 2);
+  Eigen::Index off = 0;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const auto p = static_cast<Eigen::Index>(m[k].size());
+    for (const auto& e : m[k].engineering(unit)) {
+      EngRow r{lab[k], e.name, e.symbol, e.unit, e.value, 0, 0, 0, false};
+      if (cov.rows() == static_cast<Eigen::Index>(m.parameter_count()) && e.gradient.size() == p) {
+        const Eigen::MatrixXd block = cov.block(off, off, p, p);
+        const double var = (e.gradient * block * e.gradient.transpose())(0, 0);
+        if (std::isfinite(var) && var >= 0) {
+          r.se = std::sqrt(var);
+          // Positive quantities: interval on the log scale (delta method for ln), never below 0.
+          if (e.value > 0) {
+            const double rel = r.se / e.value;
+            r.lo = e.value * std::exp(-z * rel);
+            r.hi = e.value * std::exp(z * rel);
+          } else {
+            r.lo = e.value - z * r.se;
+            r.hi = e.value + z * r.se;
+          }
+          r.has_ci = true;
+        }
+      }
+      out.push_back(r);
+    }
+    off += p;
+  }
+  return out;
+}
+
+std::vector<std::string> per_sample_units(const process::Model& m, const std::string& unit) {
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < m.size(); ++k)
+    for (const auto& info : m[k].parameter_info()) out.push_back(substitute_unit(info.unit, unit));
+  return out;
+}
+
+nlohmann::json params_json(const std::vector<ParamRow>& ps) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& p : ps) {
+    nlohmann::json e = {
+        {"name", p.name}, {"unit", p.unit}, {"value", p.value}, {"at_bound", p.at_bound}};
+    if (p.has_ci) {
+      e["se"] = p.se;
+      e["ci_low"] = p.lo;
+      e["ci_high"] = p.hi;
+    }
+    j.push_back(e);
+  }
+  return j;
+}
+
+nlohmann::json eng_json(const std::vector<EngRow>& es) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& e : es) {
+    nlohmann::json o = {{"component", e.component},
+                        {"name", e.name},
+                        {"symbol", e.symbol},
+                        {"unit", e.unit},
+                        {"value", e.value}};
+    if (e.has_ci) {
+      o["se"] = e.se;
+      o["ci_low"] = e.lo;
+      o["ci_high"] = e.hi;
+    }
+    j.push_back(o);
+  }
+  return j;
+}
+
+void common_json(ColumnFit& c, const Series& s) {
+  c.json["column"] = s.name;
+  c.json["unit"] = s.unit;
+  c.json["rate_hz"] = s.rate_hz;
+  c.json["n"] = s.size();
+  c.json["method"] = c.method;
+  c.json["status"] = std::string(to_string(c.status));
+  c.json["message"] = c.message;
+  c.json["model"] = c.model_text;
+  c.json["parameters"] = params_json(c.params);
+  c.json["engineering"] = eng_json(c.eng);
+  c.json["elapsed_s"] = c.elapsed_s;
+}
+
+}  // namespace
+
+std::optional<double> ColumnFit::white_noise_density() const {
+  for (const auto& e : eng)
+    if (e.component == "WN" && e.name == "noise_density") return e.value;
+  return std::nullopt;
+}
+
+std::optional<double> ColumnFit::random_walk_density() const {
+  for (const auto& e : eng)
+    if (e.component == "RW" && e.name == "rate_random_walk") return e.value;
+  return std::nullopt;
+}
+
+std::string ColumnFit::status_text() const {
+  std::string s(to_string(status));
+  if (!message.empty()) s += " (" + message + ")";
+  return s;
+}
+
+ColumnFit from_gmwm(const Series& s, const gmwm::Fit& f) {
+  ColumnFit c;
+  c.column = s.name;
+  c.unit = s.unit;
+  c.method = "gmwm";
+  c.status = f.status;
+  c.message = f.message;
+  c.model_text = f.model.to_string();
+  const bool ci = f.settings.ci != gmwm::Intervals::none;
+  // Units from the parameter definitions, with the signal unit bracketed ("(rad/s)²").
+  const auto units = per_sample_units(f.model, s.unit);
+  for (std::size_t k = 0; k < f.parameters.size(); ++k) {
+    const auto& p = f.parameters[k];
+    c.params.push_back({p.name, k < units.size() ? units[k] : p.unit, p.value, p.se, p.ci_low,
+                        p.ci_high, ci, p.at_bound});
+  }
+  const auto lab = labels(f.model);
+  for (const auto& e : f.engineering)
+    c.eng.push_back({e.component < lab.size() ? lab[e.component] : "?", e.name, e.symbol, e.unit,
+                     e.value, e.se, e.ci_low, e.ci_high, ci});
+  c.elapsed_s = f.timings.total;
+  c.summary = {
+      {"weights",
+       std::string(gmwm::to_string(f.omega_kind)) + (f.settings.robust ? ", robust WV" : "")},
+      {"levels", fmt::format("{}–{} of {}", f.first_level, f.last_level, f.wv.levels())},
+      {"objective", num(f.objective)},
+  };
+  if (f.j_test.computed) {
+    c.summary.push_back(
+        {"J-test", fmt::format("T = {} on {} dof, p = {}", num(f.j_test.statistic, 4), f.j_test.dof,
+                               num(f.j_test.p_value, 3))});
+  } else {
+    c.summary.push_back({"J-test", "not computed (no degrees of freedom left or V not definite)"});
+  }
+  c.summary.push_back(
+      {"optimiser", fmt::format("{} iterations, {} starts; {}", f.diagnostics.iterations,
+                                f.diagnostics.starts_tried, f.diagnostics.termination)});
+  common_json(c, s);
+  auto& j = c.json;
+  j["theta"] = vec(f.theta);
+  j["covariance"] = mat(f.covariance);
+  j["objective"] = f.objective;
+  j["j_test"] = {{"computed", f.j_test.computed},
+                 {"statistic", f.j_test.statistic},
+                 {"dof", f.j_test.dof},
+                 {"p_value", f.j_test.p_value}};
+  j["omega_kind"] = std::string(gmwm::to_string(f.omega_kind));
+  j["omega"] = mat(f.omega);
+  j["wv_covariance"] = mat(f.wv_covariance);
+  j["levels"] = {{"first", f.first_level}, {"last", f.last_level}};
+  std::vector<double> scale_s;
+  for (double t : f.wv.scales) scale_s.push_back(t / f.rate_hz);
+  j["wv"] = {{"estimator", f.wv.estimator},
+             {"scale_samples", vec(f.wv.scales)},
+             {"scale_s", scale_s},
+             {"variance", vec(f.wv.variance)},
+             {"ci_low", vec(f.wv.ci_low)},
+             {"ci_high", vec(f.wv.ci_high)},
+             {"fitted", vec(f.fitted_wv)},
+             {"fitted_components", mat(f.fitted_wv_components)},
+             {"components", lab}};
+  j["seed"] = f.seed;
+  j["settings"] = {{"weights", std::string(gmwm::to_string(f.settings.weights))},
+                   {"ci", std::string(gmwm::to_string(f.settings.ci))},
+                   {"bootstrap_replicates", f.settings.bootstrap_replicates},
+                   {"alpha", f.settings.alpha},
+                   {"robust", f.settings.robust},
+                   {"efficiency", f.settings.efficiency},
+                   {"imu_constraints", f.settings.imu_constraints}};
+  j["timings_s"] = {{"wavelet_variance", f.timings.wavelet_variance},
+                    {"starting_values", f.timings.starting_values},
+                    {"optimise", f.timings.optimise},
+                    {"weights", f.timings.weights},
+                    {"inference", f.timings.inference},
+                    {"total", f.timings.total}};
+  j["diagnostics"] = {{"iterations", f.diagnostics.iterations},
+                      {"starts_tried", f.diagnostics.starts_tried},
+                      {"termination", f.diagnostics.termination},
+                      {"omega_condition", f.diagnostics.omega_condition},
+                      {"omega_regularised", f.diagnostics.omega_regularised}};
+  return c;
+}
+
+ColumnFit from_mle(const Series& s, const statespace::MleResult& r) {
+  ColumnFit c;
+  c.column = s.name;
+  c.unit = s.unit;
+  c.method = "mle";
+  c.status = r.status;
+  c.message = r.message;
+  c.model_text = r.model.to_string();
+  const auto units = per_sample_units(r.model, s.unit);
+  for (Eigen::Index i = 0; i < r.theta.size(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double var = r.covariance.rows() > i ? r.covariance(i, i) : NAN;
+    const bool ci = std::isfinite(var) && r.lower.size() > i && std::isfinite(r.lower[i]);
+    c.params.push_back({r.names[k], k < units.size() ? units[k] : "", r.theta[i],
+                        ci ? std::sqrt(var) : 0.0, ci ? r.lower[i] : 0.0, ci ? r.upper[i] : 0.0, ci,
+                        k < r.at_bound.size() && r.at_bound[k]});
+  }
+  c.eng = engineering_rows(r.model, s.unit, r.covariance, 0.95);
+  c.elapsed_s = r.elapsed_s;
+  c.summary = {{"log-likelihood", num(r.loglik, 10)},
+               {"optimiser", fmt::format("BFGS, {} iterations, {} likelihood passes", r.iterations,
+                                         r.evaluations)}};
+  common_json(c, s);
+  c.json["theta"] = vec(r.theta);
+  c.json["covariance"] = mat(r.covariance);
+  c.json["loglik"] = r.loglik;
+  c.json["iterations"] = r.iterations;
+  c.json["observations"] = r.observations;
+  return c;
+}
+
+ColumnFit from_em(const Series& s, const statespace::EmResult& r) {
+  ColumnFit c;
+  c.column = s.name;
+  c.unit = s.unit;
+  c.method = "em";
+  c.status = r.status;
+  c.message = r.message;
+  c.model_text = r.model.to_string();
+  const auto units = per_sample_units(r.model, s.unit);
+  for (Eigen::Index i = 0; i < r.theta.size(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    c.params.push_back(
+        {r.names[k], k < units.size() ? units[k] : "", r.theta[i], 0, 0, 0, false, false});
+  }
+  c.eng = engineering_rows(r.model, s.unit, Eigen::MatrixXd(), 0.95);
+  c.elapsed_s = r.elapsed_s;
+  c.summary = {
+      {"log-likelihood", num(r.loglik, 10)},
+      {"EM", fmt::format("{} iterations (no intervals: use --method mle for them)", r.iterations)}};
+  common_json(c, s);
+  c.json["theta"] = vec(r.theta);
+  c.json["loglik"] = r.loglik;
+  c.json["iterations"] = r.iterations;
+  c.json["loglik_trace"] = r.loglik_trace;
+  return c;
+}
+
+void print_fit(const ColumnFit& f, double confidence) {
+  fmt::print("{} fit of '{}': {}\n",
+             f.method == "gmwm"  ? "GMWM"
+             : f.method == "mle" ? "MLE (Kalman filter)"
+                                 : "EM (Kalman smoother)",
+             f.column, f.model_text);
+  fmt::print("  status: {}\n", f.status_text());
+  for (const auto& [k, v] : f.summary) fmt::print("  {}: {}\n", k, v);
+  const std::string pct = num(100 * confidence, 4) + " % interval";
+  TextTable t({"parameter (per sample)", "value", "unit", "SE", pct, ""});
+  for (const auto& p : f.params) {
+    t.add_row({p.name + (p.at_bound ? " (at bound)" : ""), num(p.value), p.unit,
+               p.has_ci ? num(p.se, 3) : "-", p.has_ci ? num(p.lo) : "-",
+               p.has_ci ? num(p.hi) : ""});
+  }
+  t.print();
+  TextTable e({"engineering", "symbol", "value", "unit", pct, ""});
+  for (const auto& r : f.eng) {
+    e.add_row({r.component + " " + r.name, r.symbol, num(r.value), r.unit,
+               r.has_ci ? num(r.lo) : "-", r.has_ci ? num(r.hi) : ""});
+  }
+  e.print();
+}
+
+std::string fits_csv(const std::vector<ColumnFit>& fits) {
+  std::string s =
+      "column,method,status,kind,component_or_parameter,name,symbol,unit,value,se,ci_low,ci_high\n";
+  for (const auto& f : fits) {
+    for (const auto& p : f.params)
+      s += fmt::format("{},{},{},parameter,{},{},,{},{},{},{},{}\n", f.column, f.method,
+                       to_string(f.status), p.name, p.name, p.unit, exact(p.value),
+                       p.has_ci ? exact(p.se) : "", p.has_ci ? exact(p.lo) : "",
+                       p.has_ci ? exact(p.hi) : "");
+    for (const auto& e : f.eng)
+      s += fmt::format("{},{},{},engineering,{},{},{},{},{},{},{},{}\n", f.column, f.method,
+                       to_string(f.status), e.component, e.name, e.symbol, e.unit, exact(e.value),
+                       e.has_ci ? exact(e.se) : "", e.has_ci ? exact(e.lo) : "",
+                       e.has_ci ? exact(e.hi) : "");
+  }
+  return s;
+}
+
+}  // namespace latent::cli

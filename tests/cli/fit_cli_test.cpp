@@ -1,0 +1,158 @@
+// End-to-end tests of `latent fit` on files written by `latent simulate`.
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "testing/temp_dir.hpp"
+
+namespace latent::testing {
+namespace {
+
+class FitCli : public ::testing::Test {
+ protected:
+  TempDir dir;
+  std::string q(const std::string& name) const { return "'" + (dir / name).string() + "'"; }
+  bool exists(const std::string& name) const { return std::filesystem::exists(dir / name); }
+  void simulate(const std::string& args) {
+    auto r = run_cli("simulate " + args, dir.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static double param(const nlohmann::json& col, const std::string& name, const char* key) {
+    for (const auto& p : col["parameters"])
+      if (p["name"] == name) return p[key].get<double>();
+    ADD_FAILURE() << "no parameter " << name;
+    return NAN;
+  }
+};
+
+TEST_F(FitCli, RecoversWhiteNoisePlusRandomWalkAndRoundTripsTheModel) {
+  // Truth WN(σ² = 1e-4) + RW(γ² = 1e-9) at 100 Hz, N = 2^18 (fixed seed). The 95 % intervals must
+  // cover the truth (each fails with probability ≈ 5 % for a random seed; the seed is fixed).
+  simulate(
+      "--model 'WN(sigma2=1e-4)+RW(gamma2=1e-9)' --n 262144 --rate 100 --seed 11 "
+      "--names gyro_x --units rad/s -o " +
+      q("imu.csv"));
+  auto r = run_cli(
+      "fit " + q("imu.csv") + " --rate 100 --model 'WN+RW' --json --model-out " + q("fitted.txt"),
+      dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& col = j["columns"][0];
+  EXPECT_EQ(col["status"], "ok") << col["message"];
+  for (const auto& [name, truth] : {std::pair{"WN.sigma2", 1e-4}, std::pair{"RW.gamma2", 1e-9}}) {
+    EXPECT_LT(param(col, name, "ci_low"), truth) << name;
+    EXPECT_GT(param(col, name, "ci_high"), truth) << name;
+  }
+  // Engineering units: WN noise density = σ/√f (MATHS §1.4) = 1e-2/10 = 1e-3 rad/s/√Hz.
+  bool found = false;
+  for (const auto& e : col["engineering"]) {
+    if (e["component"] == "WN" && e["name"] == "noise_density") {
+      found = true;
+      EXPECT_NEAR(e["value"].get<double>(), 1e-3, 0.05e-3);
+      EXPECT_EQ(e["unit"], "rad/s/√Hz");
+    }
+  }
+  EXPECT_TRUE(found);
+  // Everything a later step needs is in the JSON.
+  for (const char* key : {"model", "theta", "covariance", "wv", "omega_kind", "settings", "seed",
+                          "j_test", "objective"})
+    EXPECT_TRUE(col.contains(key)) << key;
+  EXPECT_EQ(col["wv"]["fitted_components"][0].size(), 2u);
+
+  // The fitted model text feeds `simulate --model @FILE`.
+  ASSERT_TRUE(exists("fitted.txt"));
+  r = run_cli("simulate --model @" + q("fitted.txt") + " --n 1000 --rate 100 -o " + q("re.npy"),
+              dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(exists("re.npy"));
+}
+
+TEST_F(FitCli, ComponentOrderDoesNotChangeTheFit) {
+  simulate(
+      "--model 'WN(sigma2=1)+AR1(phi=0.99,sigma2=0.01)+RW(gamma2=1e-6)' --n 65536 --seed 5 -o " +
+      q("x.csv"));
+  auto a = run_cli("fit " + q("x.csv") + " --rate 1 --model 'WN+AR1+RW' --json", dir.path());
+  auto b = run_cli("fit " + q("x.csv") + " --rate 1 --model 'RW+WN+AR1' --json", dir.path());
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out)["columns"][0];
+  const auto jb = nlohmann::json::parse(b.out)["columns"][0];
+  for (const char* name : {"WN.sigma2", "AR1.phi", "AR1.sigma2", "RW.gamma2"})
+    EXPECT_DOUBLE_EQ(param(ja, name, "value"), param(jb, name, "value")) << name;
+  EXPECT_DOUBLE_EQ(ja["objective"].get<double>(), jb["objective"].get<double>());
+}
+
+TEST_F(FitCli, KalibrYamlFromSixAxes) {
+  const std::string g = "'WN(sigma2=7.6e-7)+RW(gamma2=1e-12)'";
+  const std::string a = "'WN(sigma2=6.9e-5)+RW(gamma2=1e-10)'";
+  simulate("--n 65536 --rate 100 --seed 2 --model " + g + " --model " + g + " --model " + g +
+           " --model " + a + " --model " + a + " --model " + a +
+           " --names gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z "
+           "--units rad/s,rad/s,rad/s,m/s^2,m/s^2,m/s^2 -o " +
+           q("imu.csv"));
+  auto r =
+      run_cli("fit " + q("imu.csv") + " --rate 100 --model 'WN+RW' -q --kalibr " + q("imu.yaml"),
+              dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string y = read_file(dir / "imu.yaml");
+  for (const char* key :
+       {"gyroscope_noise_density", "gyroscope_random_walk", "accelerometer_noise_density",
+        "accelerometer_random_walk", "update_rate"})
+    EXPECT_NE(y.find(key), std::string::npos) << key << "\n" << y;
+}
+
+TEST_F(FitCli, BadInputFailsCleanly) {
+  simulate("--model 'WN(1)' --n 4096 -o " + q("wn.csv"));
+  {
+    std::ofstream f(dir / "const.csv");
+    f << "x\n";
+    for (int i = 0; i < 1000; ++i) f << "1.5\n";
+  }
+  {
+    std::ofstream f(dir / "short.csv");
+    f << "x\n1\n2\n3\n4\n5\n6\n7\n8\n";
+  }
+  struct Case {
+    std::string file, model, expect;
+  };
+  const Case cases[] = {
+      {"wn.csv", "WN+WN", "WN"},               // not identifiable
+      {"wn.csv", "WN+FOO", "FOO"},             // unknown process
+      {"const.csv", "WN", "constant"},         // all-constant series
+      {"short.csv", "WN+RW+2*AR1", "levels"},  // more parameters than levels
+      {"wn.csv", "WN(", "column 4"},           // unparsable
+  };
+  for (const auto& c : cases) {
+    auto r = run_cli("fit " + q(c.file) + " --rate 1 --model '" + c.model + "' -o " +
+                         q("fit.json") + " --model-out " + q("m.txt"),
+                     dir.path());
+    EXPECT_EQ(r.exit_code, 2) << c.model << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.model << "\n" << r.err;
+    EXPECT_FALSE(exists("fit.json")) << c.model;
+    EXPECT_FALSE(exists("m.txt")) << c.model;
+  }
+}
+
+TEST_F(FitCli, LocalLevelByMaximumLikelihood) {
+  // RW+WN is the local-level model; MLE through the Kalman filter must recover it.
+  simulate("--model 'RW(gamma2=0.5)+WN(sigma2=2)' --n 3000 --seed 9 -o " + q("ll.csv"));
+  auto r =
+      run_cli("fit " + q("ll.csv") + " --rate 1 --model 'RW+WN' --method mle --json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto col = nlohmann::json::parse(r.out)["columns"][0];
+  EXPECT_EQ(col["method"], "mle");
+  EXPECT_LT(param(col, "WN.sigma2", "ci_low"), 2.0);
+  EXPECT_GT(param(col, "WN.sigma2", "ci_high"), 2.0);
+  EXPECT_LT(param(col, "RW.gamma2", "ci_low"), 0.5);
+  EXPECT_GT(param(col, "RW.gamma2", "ci_high"), 0.5);
+  r = run_cli("fit " + q("ll.csv") + " --rate 1 --model 'RW+WN' --method em --json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["columns"][0]["method"], "em");
+}
+
+}  // namespace
+}  // namespace latent::testing
