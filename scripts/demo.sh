@@ -28,11 +28,11 @@ echo "== info"
 
 echo "== Allan deviation (overlapping, octave, Greenhall EDF intervals)"
 "$latent" allan "$out/imu.csv" --rate 100 --columns gyro_x,accel_x
-"$latent" allan "$out/imu.csv" --rate 100 -o "$out/allan.csv"
+"$latent" allan "$out/imu.csv" --rate 100 -q -o "$out/allan.csv"
 
 echo "== Haar wavelet variance, gyro_x"
 "$latent" wv "$out/imu.csv" --rate 100 --column gyro_x
-"$latent" wv "$out/imu.csv" --rate 100 --column gyro_x -o "$out/wv_gyro_x.json"
+"$latent" wv "$out/imu.csv" --rate 100 --column gyro_x -q -o "$out/wv_gyro_x.json"
 
 if "$latent" fit --help >/dev/null 2>&1; then
   echo "== GMWM fit of every axis"

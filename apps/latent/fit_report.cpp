@@ -22,18 +22,6 @@ nlohmann::json mat(const Eigen::MatrixXd& m) {
   return j;
 }
 
-// "GM[2]" style labels per component of the model.
-std::vector<std::string> labels(const process::Model& m) {
-  std::map<std::string, int> count, seen;
-  for (std::size_t k = 0; k < m.size(); ++k) ++count[std::string(m[k].code())];
-  std::vector<std::string> out;
-  for (std::size_t k = 0; k < m.size(); ++k) {
-    const std::string c(m[k].code());
-    out.push_back(count[c] > 1 ? fmt::format("{}[{}]", c, ++seen[c]) : c);
-  }
-  return out;
-}
-
 std::string substitute_unit(std::string u, const std::string& signal) {
   const std::string mark = "◇";
   const std::string rep =
@@ -48,7 +36,7 @@ std::string substitute_unit(std::string u, const std::string& signal) {
 std::vector<EngRow> engineering_rows(const process::Model& m, const std::string& unit,
                                      const Eigen::MatrixXd& cov, double confidence) {
   std::vector<EngRow> out;
-  const auto lab = labels(m);
+  const auto lab = component_labels(m);
   const double z = normal_quantile(0.5 + confidence / 2);
   Eigen::Index off = 0;
   for (std::size_t k = 0; k < m.size(); ++k) {
@@ -135,6 +123,18 @@ void common_json(ColumnFit& c, const Series& s) {
 
 }  // namespace
 
+// "GM[2]" style labels per component of the model.
+std::vector<std::string> component_labels(const process::Model& m) {
+  std::map<std::string, int> count, seen;
+  for (std::size_t k = 0; k < m.size(); ++k) ++count[std::string(m[k].code())];
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const std::string c(m[k].code());
+    out.push_back(count[c] > 1 ? fmt::format("{}[{}]", c, ++seen[c]) : c);
+  }
+  return out;
+}
+
 std::optional<double> ColumnFit::white_noise_density() const {
   for (const auto& e : eng)
     if (e.component == "WN" && e.name == "noise_density") return e.value;
@@ -169,7 +169,7 @@ ColumnFit from_gmwm(const Series& s, const gmwm::Fit& f) {
     c.params.push_back({p.name, k < units.size() ? units[k] : p.unit, p.value, p.se, p.ci_low,
                         p.ci_high, ci, p.at_bound});
   }
-  const auto lab = labels(f.model);
+  const auto lab = component_labels(f.model);
   for (const auto& e : f.engineering)
     c.eng.push_back({e.component < lab.size() ? lab[e.component] : "?", e.name, e.symbol, e.unit,
                      e.value, e.se, e.ci_low, e.ci_high, ci});

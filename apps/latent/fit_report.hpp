@@ -47,6 +47,9 @@ struct ColumnFit {
   std::string status_text() const;
 };
 
+// Labels of a model's components: "WN", "GM[1]", "GM[2]" (index only where a code repeats).
+std::vector<std::string> component_labels(const process::Model& m);
+
 ColumnFit from_gmwm(const Series& s, const gmwm::Fit& f);
 ColumnFit from_mle(const Series& s, const statespace::MleResult& r);
 ColumnFit from_em(const Series& s, const statespace::EmResult& r);

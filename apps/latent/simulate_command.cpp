@@ -1,13 +1,13 @@
 // latent simulate --model TEXT --n N --rate F --seed S -o FILE: exact simulation of latent models.
 #include <chrono>
 #include <filesystem>
-#include <map>
 
 #include <fmt/core.h>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "fit_report.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/random.hpp"
 #include "latent/io/csv.hpp"
@@ -28,18 +28,6 @@ struct SimulateArgs {
   std::string names;
   std::string units;
 };
-
-// Labels of the components: "WN", "GM[1]", "GM[2]" (index only where a code repeats).
-std::vector<std::string> component_labels(const process::Model& m) {
-  std::map<std::string, int> count, seen;
-  for (std::size_t k = 0; k < m.size(); ++k) ++count[std::string(m[k].code())];
-  std::vector<std::string> out;
-  for (std::size_t k = 0; k < m.size(); ++k) {
-    const std::string c(m[k].code());
-    out.push_back(count[c] > 1 ? fmt::format("{}[{}]", c, ++seen[c]) : c);
-  }
-  return out;
-}
 
 void run(const SimulateArgs& a) {
   if (a.models.empty()) throw UsageError("--model is required");
