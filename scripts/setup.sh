@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libceres-dev libcli11-dev libfmt-dev nlohmann-json3-dev libyaml-cpp-dev
   libfast-float-dev libboost-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-14 libclang-rt-14-dev clang-format
+  clang clang-14 libclang-rt-14-dev libfuzzer-14-dev clang-format
   python3 python3-numpy python3-matplotlib bc time
 )
 
