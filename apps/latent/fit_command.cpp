@@ -118,7 +118,7 @@ ColumnFit fit_column(const Series& s, const FitArgs& a) {
   if (a.method == "mle") {
     statespace::MleOptions o;
     o.confidence = a.confidence;
-    return from_mle(s, statespace::fit_mle(s.view(), model, o));
+    return from_mle(s, statespace::fit_mle(s.view(), model, o), a.confidence);
   }
   statespace::EmOptions o;
   return from_em(s, statespace::fit_em(s.view(), model, o));

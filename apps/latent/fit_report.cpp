@@ -121,6 +121,19 @@ void common_json(ColumnFit& c, const Series& s) {
   c.json["elapsed_s"] = c.elapsed_s;
 }
 
+// The fields every method fills the same way.
+ColumnFit begin_fit(const Series& s, const char* method, Status status, const std::string& message,
+                    const process::Model& model) {
+  ColumnFit c;
+  c.column = s.name;
+  c.unit = s.unit;
+  c.method = method;
+  c.status = status;
+  c.message = message;
+  c.model_text = model.to_string();
+  return c;
+}
+
 }  // namespace
 
 // "GM[2]" style labels per component of the model.
@@ -236,14 +249,8 @@ ColumnFit from_gmwm(const Series& s, const gmwm::Fit& f) {
   return c;
 }
 
-ColumnFit from_mle(const Series& s, const statespace::MleResult& r) {
-  ColumnFit c;
-  c.column = s.name;
-  c.unit = s.unit;
-  c.method = "mle";
-  c.status = r.status;
-  c.message = r.message;
-  c.model_text = r.model.to_string();
+ColumnFit from_mle(const Series& s, const statespace::MleResult& r, double confidence) {
+  ColumnFit c = begin_fit(s, "mle", r.status, r.message, r.model);
   const auto units = per_sample_units(r.model, s.unit);
   for (Eigen::Index i = 0; i < r.theta.size(); ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -253,7 +260,7 @@ ColumnFit from_mle(const Series& s, const statespace::MleResult& r) {
                         ci ? std::sqrt(var) : 0.0, ci ? r.lower[i] : 0.0, ci ? r.upper[i] : 0.0, ci,
                         k < r.at_bound.size() && r.at_bound[k]});
   }
-  c.eng = engineering_rows(r.model, s.unit, r.covariance, 0.95);
+  c.eng = engineering_rows(r.model, s.unit, r.covariance, confidence);
   c.elapsed_s = r.elapsed_s;
   c.summary = {{"log-likelihood", num(r.loglik, 10)},
                {"optimiser", fmt::format("BFGS, {} iterations, {} likelihood passes", r.iterations,
@@ -268,20 +275,15 @@ ColumnFit from_mle(const Series& s, const statespace::MleResult& r) {
 }
 
 ColumnFit from_em(const Series& s, const statespace::EmResult& r) {
-  ColumnFit c;
-  c.column = s.name;
-  c.unit = s.unit;
-  c.method = "em";
-  c.status = r.status;
-  c.message = r.message;
-  c.model_text = r.model.to_string();
+  ColumnFit c = begin_fit(s, "em", r.status, r.message, r.model);
   const auto units = per_sample_units(r.model, s.unit);
   for (Eigen::Index i = 0; i < r.theta.size(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     c.params.push_back(
         {r.names[k], k < units.size() ? units[k] : "", r.theta[i], 0, 0, 0, false, false});
   }
-  c.eng = engineering_rows(r.model, s.unit, Eigen::MatrixXd(), 0.95);
+  c.eng = engineering_rows(r.model, s.unit, Eigen::MatrixXd(),
+                           /*confidence=*/0.95);  // no covariance: no intervals
   c.elapsed_s = r.elapsed_s;
   c.summary = {
       {"log-likelihood", num(r.loglik, 10)},

@@ -51,7 +51,8 @@ struct ColumnFit {
 std::vector<std::string> component_labels(const process::Model& m);
 
 ColumnFit from_gmwm(const Series& s, const gmwm::Fit& f);
-ColumnFit from_mle(const Series& s, const statespace::MleResult& r);
+// `confidence` must be the level MleOptions::confidence used, for the engineering intervals.
+ColumnFit from_mle(const Series& s, const statespace::MleResult& r, double confidence);
 ColumnFit from_em(const Series& s, const statespace::EmResult& r);
 
 void print_fit(const ColumnFit& f, double confidence);
