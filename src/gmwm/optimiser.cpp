@@ -9,12 +9,50 @@
 namespace latent::gmwm::detail {
 namespace {
 
-// Residuals r(u) = R (ν̂ − ν(θ(u))); Jacobian −R (∂ν/∂θᵀ) diag(∂θ/∂u) (MATHS 4.1).
+// The optimiser's coordinates x: the model's unconstrained u (MATHS 4.1), except that a drift ω
+// (u = ω, identity) is optimised as x = log ω² with its sign held: ν_DR = ω²·ν_DR(ω = 1) carries
+// no sign (MATHS 9: the sign comes from the data), and on the ω scale the Gauss-Newton model
+// degenerates as ω → 0 (∂ν/∂ω = 2ω·ν_DR(1) vanishes), so a drift the data does not support crept
+// towards 0 until the iteration limit. On log ω² it collapses in a few steps, as a variance does.
+class Coordinates {
+ public:
+  explicit Coordinates(const process::Model& model) {
+    for (std::size_t k = 0; k < model.size(); ++k) {
+      if (model[k].code() != "DR" || model[k].size() != 1 || !model[k].has_values()) continue;
+      const auto i = static_cast<Eigen::Index>(model.parameter_offset(k));
+      const double w = model[k].values()(0);
+      if (w != 0.0 && std::isfinite(w)) drifts_.push_back({i, w < 0 ? -1.0 : 1.0});
+    }
+  }
+  Eigen::VectorXd to_x(Eigen::VectorXd u) const {
+    for (const auto& d : drifts_) u(d.index) = std::log(u(d.index) * u(d.index));
+    return u;
+  }
+  Eigen::VectorXd to_u(Eigen::VectorXd x) const {
+    for (const auto& d : drifts_) x(d.index) = d.sign * std::exp(0.5 * x(d.index));
+    return x;
+  }
+  // du/dx (diagonal) at u.
+  Eigen::VectorXd du_dx(const Eigen::VectorXd& u) const {
+    Eigen::VectorXd g = Eigen::VectorXd::Ones(u.size());
+    for (const auto& d : drifts_) g(d.index) = 0.5 * u(d.index);
+    return g;
+  }
+
+ private:
+  struct Drift {
+    Eigen::Index index;
+    double sign;
+  };
+  std::vector<Drift> drifts_;
+};
+
+// Residuals r(x) = R (ν̂ − ν(θ(u(x)))); Jacobian −R (∂ν/∂θᵀ) diag(∂θ/∂u · ∂u/∂x) (MATHS 4.1).
 class WvCost final : public ceres::CostFunction {
  public:
-  WvCost(const process::Model& model, std::span<const double> taus, const Eigen::VectorXd& nu_hat,
-         const Eigen::MatrixXd& R)
-      : model_(model), taus_(taus), nu_hat_(nu_hat), R_(R) {
+  WvCost(const process::Model& model, const Coordinates& coords, std::span<const double> taus,
+         const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R)
+      : model_(model), coords_(coords), taus_(taus), nu_hat_(nu_hat), R_(R) {
     set_num_residuals(static_cast<int>(R.rows()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(model.parameter_count()));
   }
@@ -22,8 +60,9 @@ class WvCost final : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const auto p = static_cast<Eigen::Index>(model_.parameter_count());
-    const Eigen::Map<const Eigen::VectorXd> u(parameters[0], p);
-    if (!u.allFinite()) return false;
+    const Eigen::Map<const Eigen::VectorXd> x(parameters[0], p);
+    if (!x.allFinite()) return false;
+    const Eigen::VectorXd u = coords_.to_u(x);
     Eigen::MatrixXd A;
     Eigen::VectorXd nu;
     try {
@@ -36,8 +75,11 @@ class WvCost final : public ceres::CostFunction {
     const auto m = R_.rows();
     Eigen::Map<Eigen::VectorXd> r(residuals, m);
     r = R_ * (nu_hat_ - nu);
+    // A trial step far out on a log scale (e.g. log ω² = 700) can give a finite ν whose weighted
+    // residual overflows; Ceres would log it through glog (the library never prints): infeasible.
+    if (!r.allFinite()) return false;
     if (jacobians && jacobians[0]) {
-      const Eigen::VectorXd dv = model_.d_values_d_unconstrained();
+      const Eigen::VectorXd dv = model_.d_values_d_unconstrained().cwiseProduct(coords_.du_dx(u));
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jr(
           jacobians[0], m, p);
       Jr = -R_ * (A * dv.asDiagonal());
@@ -52,6 +94,7 @@ class WvCost final : public ceres::CostFunction {
 
  private:
   mutable process::Model model_;
+  const Coordinates& coords_;
   std::span<const double> taus_;
   const Eigen::VectorXd& nu_hat_;
   const Eigen::MatrixXd& R_;
@@ -69,12 +112,14 @@ OptimiseResult optimise(process::Model& model, std::span<const double> taus,
                         const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R,
                         int max_iterations) {
   OptimiseResult out;
-  Eigen::VectorXd u = model.to_unconstrained();
-  std::vector<double> x(u.data(), u.data() + u.size());
+  const Eigen::VectorXd u = model.to_unconstrained();
+  const Coordinates coords(model);
+  const Eigen::VectorXd x0 = coords.to_x(u);
+  std::vector<double> x(x0.data(), x0.data() + x0.size());
   ceres::Problem::Options popt;
   popt.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(popt);
-  auto* cost = new WvCost(model, taus, nu_hat, R);
+  auto* cost = new WvCost(model, coords, taus, nu_hat, R);
   // Ceres logs an error through glog when the start cannot be evaluated, and the library never
   // prints: check the start here and report it instead.
   // The Jacobian too: Ceres evaluates both at the start, and a non-finite Jacobian there made it
@@ -111,7 +156,7 @@ OptimiseResult optimise(process::Model& model, std::span<const double> taus,
   out.usable = summary.termination_type != ceres::FAILURE && std::isfinite(summary.final_cost);
   const Eigen::Map<const Eigen::VectorXd> best(x.data(), u.size());
   try {
-    model.set_from_unconstrained(best);
+    model.set_from_unconstrained(coords.to_u(best));
   } catch (const std::exception&) {
     model.set_from_unconstrained(u);
     out.usable = false;
