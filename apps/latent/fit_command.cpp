@@ -47,6 +47,8 @@ gmwm::Options gmwm_options(const FitArgs& a) {
   gmwm::Options o;
   if (a.weights == "diagonal")
     o.weights = gmwm::Weights::diagonal;
+  else if (a.weights == "diagonal-eta3")
+    o.weights = gmwm::Weights::diagonal_eta3;
   else if (a.weights == "optimal")
     o.weights = gmwm::Weights::optimal;
   else if (a.weights == "bootstrap")
@@ -260,8 +262,11 @@ void register_fit_command(CLI::App& app) {
   cmd->add_option("--method", a->method, "gmwm | mle | em")
       ->check(CLI::IsMember({"gmwm", "mle", "em"}))
       ->capture_default_str();
-  cmd->add_option("--weights", a->weights, "GMWM weighting Ω: diagonal | optimal | bootstrap")
-      ->check(CLI::IsMember({"diagonal", "optimal", "bootstrap", "identity"}))
+  cmd->add_option("--weights", a->weights,
+                  "GMWM weighting Ω: diagonal (two-step, diag of the analytic V) | optimal "
+                  "(two-step, full V) | bootstrap (two-step, simulated V) | diagonal-eta3 "
+                  "(one-step η₃, as the established implementation) | identity")
+      ->check(CLI::IsMember({"diagonal", "diagonal-eta3", "optimal", "bootstrap", "identity"}))
       ->capture_default_str();
   cmd->add_option("--ci", a->ci, "Intervals: asymptotic | bootstrap | none")
       ->check(CLI::IsMember({"asymptotic", "bootstrap", "none"}))

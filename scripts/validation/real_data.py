@@ -378,6 +378,11 @@ def mtig(latent, data, work, img):
         # MATHS 9: the course's package computes its biweight constant with a sign error, so its requested
         # 0.6 delivers ~0.73 true Gaussian efficiency; eff 0.73 here is the same tuning constant.
         ("robust073_diag", "robust eff 0.73 (= course c), diagonal Ω", "diagonal", True, 0.73),
+        # The course's own Ω: one-step diagonal from the η₃ χ² law (--weights diagonal-eta3), so that these two
+        # runs are the same estimator as the published fits.
+        ("classical_eta3", "classical, one-step η₃ diagonal Ω (= course Ω)", "diagonal-eta3", False, None),
+        ("robust073_eta3", "robust eff 0.73 (= course c), one-step η₃ diagonal Ω (= course Ω)", "diagonal-eta3",
+         True, 0.73),
     ]
     res = {}
     for key, label, w, rob, eff in runs:
@@ -456,8 +461,8 @@ def mtig_tables(res, outl):
                "course's published estimate:\n")
     out.append("| fit | at latent θ̂ | at course θ |")
     out.append("|---|---|---|")
-    for key, pubkey in (("classical_diag", "classical"), ("robust073_diag", "robust"), ("robust06_diag",
-                                                                                          "robust")):
+    for key, pubkey in (("classical_eta3", "classical"), ("robust073_eta3", "robust"), ("classical_diag", "classical"),
+                        ("robust073_diag", "robust"), ("robust06_diag", "robust")):
         col = res[key]
         wv = col["wv"]
         tau = np.array(wv["scale_samples"])

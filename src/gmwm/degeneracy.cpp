@@ -1,5 +1,7 @@
 #include "degeneracy.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace latent::gmwm::detail {
@@ -8,13 +10,13 @@ namespace {
 constexpr double kRandomConstantRatio = 1e-3;  // βΔt·N below this: T_c > 1e3 × record
 constexpr double kWhiteNoiseDelta = 50.0;      // βΔt above this: φ < e^{−50} (header)
 
+}  // namespace
+
 std::string sci(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2g", v);
   return buf;
 }
-
-}  // namespace
 
 GmDegeneracy gm_degeneracy(const process::Process& c, const Eigen::VectorXd& values,
                            double n_samples, bool negligible) {
@@ -44,6 +46,38 @@ std::string describe_degeneracy(const std::string& component_name, GmDegeneracy 
       break;
   }
   return {};
+}
+
+std::vector<Absorbed> absorb_degenerate_gms(process::Model& m) {
+  std::vector<Absorbed> out;
+  std::size_t wn = m.size();
+  for (std::size_t k = 0; k < m.size() && wn == m.size(); ++k) {
+    if (m[k].code() == "WN" && m[k].has_values()) wn = k;
+  }
+  std::vector<bool> emptied(m.size(), false);
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    if (m[k].code() != "GM" || !m[k].has_values()) continue;
+    Eigen::VectorXd v = m[k].values();
+    std::size_t into = m.size();
+    if (v(0) / m[k].rate_hz() > kWhiteNoiseDelta) {
+      into = wn;
+    } else {
+      for (std::size_t l = 0; l < k && into == m.size(); ++l) {
+        if (m[l].code() != "GM" || !m[l].has_values() || emptied[l]) continue;
+        const double bl = m[l].values()(0);
+        if (std::abs(v(0) - bl) <= 1e-6 * std::max(v(0), bl)) into = l;
+      }
+    }
+    if (into == m.size() || !(v(1) > kAbsorbedVariance)) continue;
+    Eigen::VectorXd t = m[into].values();
+    t(m[into].code() == "WN" ? 0 : 1) += v(1);
+    m[into].set_values(t);
+    out.push_back({k, into, v(1)});
+    v(1) = kAbsorbedVariance;
+    m[k].set_values(v);
+    emptied[k] = true;
+  }
+  return out;
 }
 
 }  // namespace latent::gmwm::detail

@@ -2,9 +2,11 @@
 // Gauss–Markov components that degenerated during a fit (internal): a GM at the edge of its
 // domain is indistinguishable from another process over the record and is reported at a bound.
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
+#include "latent/process/model.hpp"
 #include "latent/process/process.hpp"
 
 namespace latent::gmwm::detail {
@@ -31,5 +33,22 @@ GmDegeneracy gm_degeneracy(const process::Process& c, const Eigen::VectorXd& val
 // drop it or use RW/RC".
 std::string describe_degeneracy(const std::string& component_name, GmDegeneracy kind, double beta,
                                 double rate_hz, double n_samples);
+
+// "%.2g" of v, for messages.
+std::string sci(double v);
+
+// A degenerate GM whose WV equals another component's exactly, so that only the sum of their
+// variances is identified: a GM with βΔt > 50 (white noise) when the model has a WN, or a GM with
+// the same β (relative 1e-6) as an earlier one. absorb_degenerate_gms() moves its σ²_gm into that
+// component and leaves it a negligible σ²_gm (kAbsorbedVariance): ν(θ) and the objective are
+// unchanged, the GM is then reported at a bound and held, and the receiving component's interval
+// is that of the sum (a usable noise density) instead of one arbitrary split of it.
+struct Absorbed {
+  std::size_t gm = 0;    // component index (in the model passed) of the degenerate GM
+  std::size_t into = 0;  // component that received its variance
+  double variance = 0;   // σ²_gm moved
+};
+constexpr double kAbsorbedVariance = 1e-300;
+std::vector<Absorbed> absorb_degenerate_gms(process::Model& m);
 
 }  // namespace latent::gmwm::detail

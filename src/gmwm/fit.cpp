@@ -21,6 +21,8 @@ std::string_view to_string(Weights w) {
   switch (w) {
     case Weights::diagonal:
       return "diagonal";
+    case Weights::diagonal_eta3:
+      return "diagonal-eta3";
     case Weights::optimal:
       return "optimal";
     case Weights::bootstrap:
@@ -153,8 +155,8 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
                           std::to_string(opt.omega.cols()) + "; expected a finite " +
                           std::to_string(L) + "x" + std::to_string(L) + " matrix");
   }
-  const bool two_step = opt.weights == Weights::optimal || opt.weights == Weights::bootstrap;
-  if ((two_step || opt.ci == Intervals::bootstrap) && wv.n < 4) {
+  const bool full_two_step = opt.weights == Weights::optimal || opt.weights == Weights::bootstrap;
+  if ((full_two_step || opt.ci == Intervals::bootstrap) && wv.n < 4) {
     throw InvalidArgument("gmwm::fit: wv.n = " + std::to_string(wv.n) +
                           "; the series length is needed for the optimal/bootstrap weights and "
                           "bootstrap intervals");
@@ -259,8 +261,14 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
   best = best.canonical_order();
   out.timings.optimise += seconds_since(t0);
 
-  // Second step (MATHS 4.2): Ω = V̂⁻¹ at the first-step fit, then re-estimate.
-  Eigen::MatrixXd V_boot;
+  // Second step (MATHS 4.2): Ω = V̂⁻¹ at the first-step fit, then re-estimate. The diagonal Ω
+  // takes the diagonal of the analytic V̂ at the first-step fit (MATHS 4.2 allows either source):
+  // the first step's η₃ weights 1/Var̂ = η/(2ν̂²) are correlated with ν̂ itself, so the levels that
+  // came out low get more weight and the fit is pulled down. With WN + AR1(φ = 0.99) at N = 1e5
+  // (R = 200) that one-step bias is 0.5 SD of φ̂ and its interval covers 0.89; two-step: bias
+  // 0.2 SD, coverage 0.94 (docs/validation.md). A WV without its series length (wv.n < 4) keeps
+  // the one-step weights.
+  const bool two_step = full_two_step || (opt.weights == Weights::diagonal && wv.n >= 4);
   const double eff = wv.robust ? wv.efficiency : 1.0;
   variance::WaveletVarianceOptions wv_opt;
   wv_opt.levels = J;
@@ -271,24 +279,23 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
     t0 = Clock::now();
     report(opt, "weights", 0.0);
     Eigen::MatrixXd V1;
-    if (opt.weights == Weights::optimal) {
+    if (opt.weights != Weights::bootstrap) {  // optimal and diagonal: analytic V at θ̃
       V1 = model_wv_covariance(best, J, wv.n, first, last, eff);
     } else {
       const auto draws = detail::parametric_bootstrap(
           best, opt.bootstrap_replicates, opt.seed, kStreamWeights, wv.n, wv_opt, first, last,
           nullptr, opt.max_iterations, opt.threads, opt.progress, "weights");
       V1 = detail::sample_covariance(draws.wv);
-      V_boot = V1;
     }
-    const auto iw = inverse_weights(V1);
+    const auto iw =
+        opt.weights == Weights::diagonal ? inverse_diagonal_weights(V1) : inverse_weights(V1);
     out.diagnostics.omega_regularised = iw.regularised;
     out.diagnostics.omega_condition = iw.condition;
     if (!iw.ok) {
       out.status = Status::not_positive_definite;
       out.message =
           "the covariance of the WV at the first-step fit has a non-positive diagonal; "
-          "kept the diagonal weights";
-      V_boot.resize(0, 0);
+          "kept the first-step (η₃) diagonal weights";
     } else {
       omega = iw.omega;
       R = detail::residual_matrix(omega);
@@ -305,6 +312,9 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
     }
     out.timings.optimise += seconds_since(t0);
   }
+  // A GM that became white noise next to a WN, or a second GM with the same β: only the sum of
+  // the variances is identified, so give it to the other component (ν(θ) unchanged).
+  const auto absorbed = detail::absorb_degenerate_gms(best);
   out.objective = weighted_objective(nu_hat, best.wavelet_variance(taus), omega);
   out.omega = omega;
   out.diagnostics.iterations = best_res.iterations;
@@ -317,8 +327,8 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
   // Inference (MATHS 4.4, 4.5).
   t0 = Clock::now();
   report(opt, "inference", 0.0);
-  detail::InferenceInput in{best,   user, taus,   nu_hat, omega, R,
-                            V_boot, wv,   wv_opt, first,  last,  opt};
+  detail::InferenceInput in{best, user,   taus,  nu_hat, omega, R,
+                            wv,   wv_opt, first, last,   opt,   absorbed};
   detail::infer(in, out);
   out.timings.inference = seconds_since(t0);
   out.timings.total = seconds_since(t_start);

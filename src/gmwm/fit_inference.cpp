@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "bootstrap.hpp"
 #include "canonical.hpp"
@@ -71,6 +72,24 @@ std::string substitute_unit(std::string u, const std::string& unit) {
   return u;
 }
 
+// Basic bootstrap interval of an estimate on the scale u (to: value → u, from: u → value):
+// [from(2û − q_{1−a}), from(2û − q_a)] with q the quantiles of the draws' u, ordered.
+template <class To, class From>
+std::pair<double, double> basic_interval(double estimate, const std::vector<double>& draws,
+                                         double a, To to, From from) {
+  std::vector<double> u;
+  u.reserve(draws.size());
+  for (double v : draws) {
+    const double t = to(v);
+    if (std::isfinite(t)) u.push_back(t);
+  }
+  const double uh = to(estimate);
+  if (u.size() < 2 || !std::isfinite(uh)) return {kNaN, kNaN};
+  const double lo = from(2 * uh - percentile(u, 1 - a));
+  const double hi = from(2 * uh - percentile(u, a));
+  return {std::min(lo, hi), std::max(lo, hi)};
+}
+
 void set_status(Fit& out, Status s, const std::string& msg) {
   if (out.status == Status::ok) {
     out.status = s;
@@ -128,6 +147,23 @@ void infer(const InferenceInput& in, Fit& out) {
     const auto& n0 = names[static_cast<std::size_t>(off[k])];
     return n0.substr(0, n0.find('.'));
   };
+  // Degenerate GMs whose variance fit() moved to another component (user indices).
+  std::vector<std::string> absorbed_msg(user.size());
+  for (const auto& a : in.absorbed) {
+    std::size_t k = user.size(), into = user.size();
+    for (std::size_t u = 0; u < user.size(); ++u) {
+      if (cmap[u] == a.gm) k = u;
+      if (cmap[u] == a.into) into = u;
+    }
+    if (k == user.size() || into == user.size()) continue;
+    const bool wn = user[into].code() == "WN";
+    absorbed_msg[k] = (wn ? describe_degeneracy(component_name(k), GmDegeneracy::white_noise,
+                                                out.theta(off[k]), user.rate_hz(), n_samples)
+                          : component_name(k) + ": same correlation time as " +
+                                component_name(into) + ": the two act as one GM; drop one") +
+                      " (its variance " + sci(a.variance) + " is counted in " +
+                      component_name(into) + ", whose interval is that of the sum)";
+  }
   for (std::size_t k = 0; k < user.size(); ++k) {
     const auto info = user[k].parameter_info();
     const bool negligible =
@@ -135,7 +171,9 @@ void infer(const InferenceInput& in, Fit& out) {
     const auto kind = gm_degeneracy(user[k], out.theta.segment(off[k], off[k + 1] - off[k]),
                                     n_samples, negligible);
     const bool duplicate = duplicate_of[k] != user.size();
-    if (duplicate) {
+    if (!absorbed_msg[k].empty()) {
+      degenerate_msg += (degenerate_msg.empty() ? "" : "; ") + absorbed_msg[k];
+    } else if (duplicate) {
       degenerate_msg += (degenerate_msg.empty() ? "" : "; ") + component_name(k) +
                         ": same correlation time as " + component_name(duplicate_of[k]) +
                         ": the two act as one GM; drop one";
@@ -163,7 +201,9 @@ void infer(const InferenceInput& in, Fit& out) {
     if (any && !drift) {
       for (Eigen::Index i = off[k]; i < off[k + 1]; ++i) held[static_cast<std::size_t>(i)] = true;
     }
-    if (kind != GmDegeneracy::none) {
+    if (!absorbed_msg[k].empty()) {
+      // message above
+    } else if (kind != GmDegeneracy::none) {
       degenerate_msg += (degenerate_msg.empty() ? "" : "; ") +
                         describe_degeneracy(component_name(k), kind, out.theta(off[k]),
                                             user.rate_hz(), n_samples);
@@ -197,17 +237,18 @@ void infer(const InferenceInput& in, Fit& out) {
   }
   if (in.opt.ci == Intervals::none) return;
 
-  // Covariance of ν̂ matching the Ω choice: bootstrap V when Ω came from it, otherwise the
-  // analytic V at θ̂ (MATHS 2.4), /eff for the robust WV (MATHS 4.8).
+  // Covariance V of ν̂ for the sandwich and the J-test: the analytic V at θ̂ (MATHS 2.4), /eff for
+  // the robust WV (MATHS 4.8), whatever Ω is; the sandwich makes it match any Ω. For the bootstrap
+  // Ω this V is deliberately not the bootstrap V̂ that built Ω: with Ω = V̂⁻¹ the sandwich
+  // collapses to (AᵀV̂⁻¹A)⁻¹, which reuses V̂'s sampling noise (B draws for a J × J matrix) and
+  // understates the variance, the finite-sample defect of two-step GMM with an estimated weight
+  // matrix. A WV without its series length falls back to the χ² variances (MATHS 2.3).
   const double eff = in.wv.robust ? in.wv.efficiency : 1.0;
-  Eigen::MatrixXd V = in.V_boot;
-  if (V.size() == 0) {
-    if (in.wv.n >= 4) {
-      V = model_wv_covariance(in.fitted, in.wv.levels(), in.wv.n, in.first, in.last, eff);
-    } else {
-      V = diagonal_weights(in.wv, in.first, in.last).diagonal().cwiseInverse().asDiagonal();
-    }
-  }
+  const Eigen::MatrixXd V =
+      in.wv.n >= 4
+          ? model_wv_covariance(in.fitted, in.wv.levels(), in.wv.n, in.first, in.last, eff)
+          : Eigen::MatrixXd(
+                diagonal_weights(in.wv, in.first, in.last).diagonal().cwiseInverse().asDiagonal());
   out.wv_covariance = V;
   Eigen::MatrixXd A;
   in.fitted.wavelet_variance(in.taus, &A);
@@ -272,7 +313,7 @@ void infer(const InferenceInput& in, Fit& out) {
     const double u_hat = theta_c(c) * theta_c(c);
     const double sign = theta_c(c) < 0 ? -1.0 : 1.0;
     auto se_u = [&](double u) {
-      if (in.V_boot.size() != 0 || in.wv.n < 4) return std::sqrt(std::max(cov_c(c, c), 0.0));
+      if (in.wv.n < 4) return std::sqrt(std::max(cov_c(c, c), 0.0));
       process::Model m(in.fitted);
       Eigen::VectorXd v = m.values();
       v(c) = sign * std::sqrt(u);
@@ -317,15 +358,11 @@ void infer(const InferenceInput& in, Fit& out) {
   if (dof >= 1) {
     const auto iw = inverse_weights(V);
     if (iw.ok) {
-      double T;
-      if (in.opt.weights == Weights::bootstrap && in.V_boot.size() > 0) {
-        T = out.objective;
-      } else {
-        process::Model m(in.fitted);
-        optimise(m, in.taus, in.nu_hat, residual_matrix(iw.omega), in.opt.max_iterations);
-        T = std::min(weighted_objective(in.nu_hat, m.wavelet_variance(in.taus), iw.omega),
-                     weighted_objective(in.nu_hat, in.fitted.wavelet_variance(in.taus), iw.omega));
-      }
+      process::Model m(in.fitted);
+      optimise(m, in.taus, in.nu_hat, residual_matrix(iw.omega), in.opt.max_iterations);
+      const double T =
+          std::min(weighted_objective(in.nu_hat, m.wavelet_variance(in.taus), iw.omega),
+                   weighted_objective(in.nu_hat, in.fitted.wavelet_variance(in.taus), iw.omega));
       out.j_test.computed = true;
       out.j_test.statistic = T;
       out.j_test.dof = dof;
@@ -401,7 +438,19 @@ void infer(const InferenceInput& in, Fit& out) {
   }
 
   if (in.opt.ci != Intervals::bootstrap) return;
-  // Parametric bootstrap percentile intervals (MATHS 4.4), Ω fixed at the final one.
+  // Parametric bootstrap (MATHS 4.4), Ω fixed at the final one. The intervals are the basic
+  // (reverse-percentile) bootstrap on the transformed scale u of MATHS 4.1, mapped back:
+  // [u⁻¹(2û − u*_{1−α/2}), u⁻¹(2û − u*_{α/2})]. Plain percentile intervals [θ*_{α/2}, θ*_{1−α/2}]
+  // reproduce the estimator's finite-sample bias and skewness a second time instead of undoing
+  // them: with WN + AR1(φ = 0.99) at N = 1e5 (R = 200, B = 49) the percentile interval of φ lay
+  // entirely below the truth in 7–7.5 % of the replicates (2.5 % nominal); the basic interval on
+  // the atanh scale is in docs/validation.md. A parameter at a bound keeps the percentile interval
+  // (its draws pile up at the bound, where 2û − u* would leave the domain's interior).
+  // The drift keeps its asymptotic interval (Wald on ω, or one-sided on ω² by test inversion when
+  // collapsed), with its SE: the parametric bootstrap is not consistent for a parameter at or near
+  // the boundary of its domain (Andrews 2000), and ω̂ = 0 is reached with positive probability.
+  // In QN + WN + RW + DR (ω 2 SD from 0, R = 200, B = 49) the percentile interval of ω covered
+  // 0.84 (bootstrap SD 3.7e-5 against a Monte Carlo SD of 4.5e-5); the asymptotic one 0.975.
   const int B = in.opt.bootstrap_replicates;
   const auto draws = parametric_bootstrap(
       in.fitted, B, in.opt.seed, kStreamIntervals, in.wv.n, in.wv_opt, in.first, in.last, &in.R,
@@ -425,15 +474,37 @@ void infer(const InferenceInput& in, Fit& out) {
     X.row(static_cast<Eigen::Index>(b)) = thetas[b].transpose();
   out.covariance = sample_covariance(X);
   const double a2 = in.opt.alpha / 2;
+  std::vector<process::Domain> domain(static_cast<std::size_t>(p), process::Domain::real);
+  std::vector<bool> drift(static_cast<std::size_t>(p), false);
+  for (std::size_t k = 0; k < user.size(); ++k) {
+    for (std::size_t li = 0; li < user[k].size(); ++li) {
+      domain[static_cast<std::size_t>(off[k]) + li] = user[k].domain(li);
+      drift[static_cast<std::size_t>(off[k]) + li] = user[k].code() == "DR";
+    }
+  }
   for (Eigen::Index i = 0; i < p; ++i) {
-    std::vector<double> col(X.col(i).data(), X.col(i).data() + X.rows());
     auto& pe = out.parameters[static_cast<std::size_t>(i)];
+    if (drift[static_cast<std::size_t>(i)]) continue;  // keeps its asymptotic SE and interval
+    const auto d = domain[static_cast<std::size_t>(i)];
     pe.se = std::sqrt(out.covariance(i, i));
-    pe.ci_low = percentile(col, a2);
-    pe.ci_high = percentile(col, 1 - a2);
+    std::vector<double> col(X.col(i).data(), X.col(i).data() + X.rows());
+    if (pe.at_bound) {
+      pe.ci_low = percentile(col, a2);
+      pe.ci_high = percentile(col, 1 - a2);
+      continue;
+    }
+    const auto ci = basic_interval(
+        pe.value, col, a2, [d](double v) { return to_u(v, d); },
+        [d](double u) { return from_u(u, d); });
+    pe.ci_low = ci.first;
+    pe.ci_high = ci.second;
   }
   // Engineering quantities from the draws.
   std::vector<std::vector<double>> eng(out.engineering.size());
+  std::vector<process::EngineeringValue> ev_hat;  // at θ̂, in out.engineering's order
+  for (std::size_t k = 0; k < out.model.size(); ++k) {
+    for (auto& ev : out.model[k].engineering(out.unit)) ev_hat.push_back(std::move(ev));
+  }
   for (const auto& tb : thetas) {
     process::Model m(out.model);
     try {
@@ -457,8 +528,37 @@ void infer(const InferenceInput& in, Fit& out) {
     mean /= static_cast<double>(v.size());
     for (double x : v) ss += (x - mean) * (x - mean);
     ee.se = std::sqrt(ss / static_cast<double>(v.size() - 1));
-    ee.ci_low = percentile(v, a2);
-    ee.ci_high = percentile(v, 1 - a2);
+    // A quantity of one parameter (GM φ, T_c, AR1 β) takes the image of that parameter's
+    // interval, as with asymptotic intervals, so it stays in its domain (φ < 1). Otherwise, as the
+    // parameters: basic bootstrap, on the log scale for a positive quantity. A quantity of a
+    // component at a bound keeps the percentile interval.
+    const std::size_t k = ee.component;
+    if (e < ev_hat.size()) {
+      Eigen::VectorXd lo_k(off[k + 1] - off[k]), hi_k(lo_k.size());
+      for (Eigen::Index i = 0; i < lo_k.size(); ++i) {
+        lo_k(i) = out.parameters[static_cast<std::size_t>(off[k] + i)].ci_low;
+        hi_k(i) = out.parameters[static_cast<std::size_t>(off[k] + i)].ci_high;
+      }
+      if (process::engineering_interval_from_parameter(out.model[k], ev_hat[e], out.unit, lo_k,
+                                                       hi_k, ee.ci_low, ee.ci_high))
+        continue;
+    }
+    const bool positive =
+        ee.value > 0 && std::all_of(v.begin(), v.end(), [](double x) { return x > 0; });
+    bool bounded_component = false;
+    for (Eigen::Index i = off[k]; i < off[k + 1]; ++i)
+      bounded_component = bounded_component || out.parameters[static_cast<std::size_t>(i)].at_bound;
+    if (bounded_component) {
+      ee.ci_low = percentile(v, a2);
+      ee.ci_high = percentile(v, 1 - a2);
+      continue;
+    }
+    const auto d = positive ? process::Domain::positive : process::Domain::real;
+    const auto ci = basic_interval(
+        ee.value, v, a2, [d](double x) { return to_u(x, d); },
+        [d](double u) { return from_u(u, d); });
+    ee.ci_low = ci.first;
+    ee.ci_high = ci.second;
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "degeneracy.hpp"
 #include "latent/gmwm/fit.hpp"
 
 namespace latent::gmwm::detail {
@@ -15,13 +16,14 @@ struct InferenceInput {
   const std::vector<double>& taus;
   const Eigen::VectorXd& nu_hat;
   const Eigen::MatrixXd& omega;
-  const Eigen::MatrixXd& R;       // residual matrix of omega
-  const Eigen::MatrixXd& V_boot;  // bootstrap covariance of ν̂ (empty unless Weights::bootstrap)
+  const Eigen::MatrixXd& R;  // residual matrix of omega
   const variance::WaveletVariance& wv;
   const variance::WaveletVarianceOptions& wv_opt;
   int first;
   int last;
   const Options& opt;
+  const std::vector<Absorbed>& absorbed;  // degenerate GMs merged into another component (fitted's
+                                          // component indices)
 };
 
 void infer(const InferenceInput& in, Fit& out);

@@ -91,4 +91,17 @@ InverseWeights inverse_weights(const Eigen::MatrixXd& V, double min_eigen_ratio)
   return out;
 }
 
+InverseWeights inverse_diagonal_weights(const Eigen::MatrixXd& V) {
+  InverseWeights out;
+  const Eigen::VectorXd v = V.diagonal();
+  if (v.size() == 0 || !v.allFinite() || !(v.array() > 0.0).all()) {
+    out.ok = false;
+    out.omega = Eigen::MatrixXd::Identity(V.rows(), V.rows());
+    return out;
+  }
+  out.omega = v.cwiseInverse().asDiagonal();
+  out.condition = v.maxCoeff() / v.minCoeff();
+  return out;
+}
+
 }  // namespace latent::gmwm

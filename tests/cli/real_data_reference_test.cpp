@@ -134,11 +134,13 @@ TEST(RealData, MtigRobustMatchesTheCourseAndClassicalIsPulledByOutliers) {
   TempDir dir;
   const std::string file =
       "'" + (shared / "imu/mtig_contaminated/mtig_cont_imu1_gyroX_100Hz.csv.gz").string() +
-      "' --rate 100 --model '2*AR1' --weights diagonal";
-  // The course's package requests eff 0.6 but its biweight constant corresponds to ≈ 0.73 (MATHS
-  // §9), so the comparable latent run is --eff 0.73. Published robust fast AR1: φ 0.1382817,
-  // σ² 2.199745e-05.
-  const auto rob = fit_json(file + " --robust --eff 0.73", dir)["columns"][0];
+      "' --rate 100 --model '2*AR1'";
+  // Compared with the course's published fits, latent runs the course's estimator: its one-step η₃
+  // diagonal Ω (--weights diagonal-eta3). The course's package requests eff 0.6 but its biweight
+  // constant corresponds to ≈ 0.73 (MATHS §9), so the comparable run is --eff 0.73. Published
+  // robust fast AR1: φ 0.1382817, σ² 2.199745e-05.
+  const std::string course_omega = " --weights diagonal-eta3";
+  const auto rob = fit_json(file + course_omega + " --robust --eff 0.73", dir)["columns"][0];
   EXPECT_EQ(rob["status"], "ok") << rob["message"];
   expect_finite_intervals(rob);
   EXPECT_TRUE(inside(param(rob, "AR1[1].phi"), 0.1382817)) << param(rob, "AR1[1].phi");
@@ -146,18 +148,24 @@ TEST(RealData, MtigRobustMatchesTheCourseAndClassicalIsPulledByOutliers) {
 
   // Classical: published fast AR1 σ² 3.154224e-05 (the published φ 0.016 and the slow AR1 are NOT
   // inside our intervals: documented in docs/validation.md, not asserted).
-  const auto cls = fit_json(file, dir)["columns"][0];
+  const auto cls = fit_json(file + course_omega, dir)["columns"][0];
   EXPECT_EQ(cls["status"], "ok") << cls["message"];
   expect_finite_intervals(cls);
   EXPECT_TRUE(inside(param(cls, "AR1[1].sigma2"), 3.154224e-05)) << param(cls, "AR1[1].sigma2");
 
   // The outliers pull the classical fast-noise variance up: its interval lies entirely above the
-  // robust one (robust at the correct eff 0.6 as well as at 0.73).
+  // robust one, with the course's Ω and with latent's default (two-step) diagonal Ω, robust at the
+  // correct eff 0.6.
+  const auto cls2 = fit_json(file, dir)["columns"][0];
   const auto rob06 = fit_json(file + " --robust --eff 0.6", dir)["columns"][0];
-  EXPECT_EQ(rob06["status"], "ok") << rob06["message"];
-  for (const json* r : {&rob, &rob06})
-    EXPECT_GT(param(cls, "AR1[1].sigma2")["ci_low"].get<double>(),
-              param(*r, "AR1[1].sigma2")["ci_high"].get<double>());
+  for (const json* r : {&cls2, &rob06}) {
+    EXPECT_EQ((*r)["status"], "ok") << (*r)["message"];
+    expect_finite_intervals(*r);
+  }
+  EXPECT_GT(param(cls, "AR1[1].sigma2")["ci_low"].get<double>(),
+            param(rob, "AR1[1].sigma2")["ci_high"].get<double>());
+  EXPECT_GT(param(cls2, "AR1[1].sigma2")["ci_low"].get<double>(),
+            param(rob06, "AR1[1].sigma2")["ci_high"].get<double>());
 }
 
 }  // namespace

@@ -108,21 +108,39 @@ TEST(GmwmDegenerate, SecondGmCollapses) {
   EXPECT_TRUE(b1 != b2) << "exactly one GM should be degenerate";
   const std::string live = b1 ? "GM[2]" : "GM[1]";
   // Which way the spare GM collapses depends on the last bits of the optimisation (Release and
-  // ASan builds differ): σ²_gm → 0 leaves WN alone, β → ∞ makes the spare GM a second white noise.
-  // In the second case only σ²_WN + σ²_gm is identified and the WN interval, computed with the
-  // spare GM held fixed, is conditional on the split (docs/gmwm.md): then the message must say so
-  // and the split must add up to the white noise of the data (the live GM's intervals are checked
-  // in both cases).
-  const std::string dead = b1 ? "GM[1]" : "GM[2]";
+  // ASan builds differ): σ²_gm → 0 leaves WN alone, β → ∞ makes the spare GM a second white noise,
+  // whose variance the fit then counts in WN (only the sum is identified). Either way WN's
+  // interval is that of the data's white noise.
   if (f.message.find("behaves as white noise") != std::string::npos) {
-    const double sum = param(f, "WN.sigma2").value + param(f, dead + ".sigma2_gm").value;
-    // Truth 1; the WN σ² SE at N = 2^15 is ≈ 0.01 (relative 1/√(N/2)): 4 SE.
-    EXPECT_NEAR(sum, 1.0, 0.04) << "WN + white-noise GM";
-  } else {
-    expect_covers(param(f, "WN.sigma2"), 1.0);
+    EXPECT_NE(f.message.find("is counted in WN"), std::string::npos) << f.message;
   }
+  expect_covers(param(f, "WN.sigma2"), 1.0);
   expect_covers(param(f, live + ".beta"), 0.02);
   expect_covers(param(f, live + ".sigma2_gm"), 2.0);
+  if (::testing::Test::HasFailure()) dump(f);
+}
+
+// A GM that is white noise (βΔt = 1e3 > 50: φ = e^{−1000}) next to a WN: only σ²_WN + σ²_gm is
+// identified. The fit moves the GM's variance into WN, so WN's interval is the noise density's,
+// and holds the GM at a bound. Started there (use_start): the optimiser cannot move β (∂ν/∂β = 0).
+TEST(GmwmDegenerate, WhiteNoiseGmIsCountedInWn) {
+  const auto x = simulate("WN(sigma2=1)", 1 << 15, 1);
+  Options opt = optimal();
+  opt.use_start = true;
+  const auto f =
+      latent::gmwm::fit(x, Model::parse("WN(sigma2=0.4)+GM(beta=1000,sigma2_gm=0.6)"), opt, 1.0);
+  EXPECT_EQ(f.status, Status::at_bound) << f.message;
+  EXPECT_NE(f.message.find("GM: correlation time"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("is counted in WN"), std::string::npos) << f.message;
+  EXPECT_TRUE(param(f, "GM.beta").at_bound);
+  EXPECT_LT(param(f, "GM.sigma2_gm").value, 1e-200);
+  expect_covers(param(f, "WN.sigma2"), 1.0);
+  // Its SE is the one of WN alone: relative √(2/N) at N = 2^15 (the Haar WV's level 1 carries
+  // almost all the information), within 30 %.
+  EXPECT_NEAR(param(f, "WN.sigma2").se, std::sqrt(2.0 / (1 << 15)),
+              0.3 * std::sqrt(2.0 / (1 << 15)));
+  // ν(θ̂) is that of the WN alone.
+  EXPECT_LT((f.fitted_wv_components.col(1).array() / f.fitted_wv.array()).maxCoeff(), 1e-200);
   if (::testing::Test::HasFailure()) dump(f);
 }
 
@@ -156,10 +174,10 @@ TEST(GmwmDegenerate, NegligibleDriftIsAtBoundNotAHugeInterval) {
   const auto f = latent::gmwm::fit(x, Model::parse("DR+WN+AR1"), opt, 1.0);
   // The precondition of the case (if the simulator's streams ever change, pick another seed).
   ASSERT_LT(std::abs(param(f, "DR.omega").value), 1e-8) << "drift did not collapse on this series";
-  // at_bound, or not_converged when Ceres also ran out of iterations on the flat ω ≈ 0 valley
-  // (the optimiser's last bits differ between Release and ASan builds); never ok, and the message
-  // names the drift either way.
-  EXPECT_TRUE(f.status == Status::at_bound || f.status == Status::not_converged) << f.message;
+  // at_bound, converged: on the log ω² scale the optimiser reaches ω ≈ 0 in a few steps (on the ω
+  // scale it crept there until Ceres's iteration limit, status not_converged).
+  EXPECT_EQ(f.status, Status::at_bound) << f.message;
+  EXPECT_LT(f.diagnostics.iterations, 200) << f.diagnostics.termination;
   EXPECT_TRUE(param(f, "DR.omega").at_bound);
   EXPECT_NE(f.message.find("DR: negligible"), std::string::npos) << f.message;
   // One-sided interval from 0 (ω² scale, upper bound by test inversion), covering the truth.

@@ -189,37 +189,45 @@ TEST(GmwmFit, IntervalsOfBoundedQuantitiesStayInTheirDomain) {
     truth.set_rate_hz(c.rate_hz);
     std::vector<double> x(100000);
     truth.simulate(c.seed, x);
-    for (const auto w : {latent::gmwm::Weights::diagonal, latent::gmwm::Weights::optimal}) {
-      Options opt;
-      opt.weights = w;
-      const auto f = latent::gmwm::fit(x, Model::parse(c.model), opt, c.rate_hz);
-      const std::string where = std::string(c.truth) + " Ω " + std::string(to_string(w));
-      for (const auto& p : f.parameters) {
-        ASSERT_TRUE(std::isfinite(p.ci_low) && std::isfinite(p.ci_high)) << where << p.name;
-        EXPECT_LE(p.ci_low, p.value) << where << p.name;
-        EXPECT_GE(p.ci_high, p.value) << where << p.name;
-        if (p.name.find("phi") != std::string::npos) {
-          EXPECT_GT(p.ci_low, -1.0) << where << p.name;
-          EXPECT_LT(p.ci_high, 1.0) << where << p.name;
-        } else {
-          EXPECT_GT(p.ci_low, 0.0) << where << p.name;  // every other parameter here is positive
+    // Asymptotic intervals with both Ω, and basic-bootstrap intervals (on the transformed scale,
+    // mapped back) with the diagonal Ω.
+    for (const auto ci : {latent::gmwm::Intervals::asymptotic, latent::gmwm::Intervals::bootstrap})
+      for (const auto w : {latent::gmwm::Weights::diagonal, latent::gmwm::Weights::optimal}) {
+        if (ci == latent::gmwm::Intervals::bootstrap && w != latent::gmwm::Weights::diagonal)
+          continue;
+        Options opt;
+        opt.weights = w;
+        opt.ci = ci;
+        opt.bootstrap_replicates = 29;
+        const auto f = latent::gmwm::fit(x, Model::parse(c.model), opt, c.rate_hz);
+        const std::string where = std::string(c.truth) + " Ω " + std::string(to_string(w)) + " " +
+                                  std::string(to_string(ci));
+        for (const auto& p : f.parameters) {
+          ASSERT_TRUE(std::isfinite(p.ci_low) && std::isfinite(p.ci_high)) << where << p.name;
+          EXPECT_LE(p.ci_low, p.value) << where << p.name;
+          EXPECT_GE(p.ci_high, p.value) << where << p.name;
+          if (p.name.find("phi") != std::string::npos) {
+            EXPECT_GT(p.ci_low, -1.0) << where << p.name;
+            EXPECT_LT(p.ci_high, 1.0) << where << p.name;
+          } else {
+            EXPECT_GT(p.ci_low, 0.0) << where << p.name;  // every other parameter here is positive
+          }
+        }
+        ASSERT_FALSE(f.engineering.empty()) << where;
+        for (const auto& e : f.engineering) {
+          const std::string what = where + " " + e.name;
+          ASSERT_TRUE(std::isfinite(e.ci_low) && std::isfinite(e.ci_high)) << what;
+          EXPECT_LE(e.ci_low, e.value) << what;
+          EXPECT_GE(e.ci_high, e.value) << what;
+          if (e.name == "phi") {
+            EXPECT_GT(e.ci_low, 0.0) << what;  // GM φ = e^{−β/f} ∈ (0, 1)
+            EXPECT_LT(e.ci_high, 1.0) << what;
+          } else if (e.value > 0) {
+            // Correlation time, β, σ, PSDs: positive quantities keep positive intervals.
+            EXPECT_GT(e.ci_low, 0.0) << what;
+          }
         }
       }
-      ASSERT_FALSE(f.engineering.empty()) << where;
-      for (const auto& e : f.engineering) {
-        const std::string what = where + " " + e.name;
-        ASSERT_TRUE(std::isfinite(e.ci_low) && std::isfinite(e.ci_high)) << what;
-        EXPECT_LE(e.ci_low, e.value) << what;
-        EXPECT_GE(e.ci_high, e.value) << what;
-        if (e.name == "phi") {
-          EXPECT_GT(e.ci_low, 0.0) << what;  // GM φ = e^{−β/f} ∈ (0, 1)
-          EXPECT_LT(e.ci_high, 1.0) << what;
-        } else if (e.value > 0) {
-          // Correlation time, β, σ, PSDs: positive quantities keep positive intervals.
-          EXPECT_GT(e.ci_low, 0.0) << what;
-        }
-      }
-    }
   }
 }
 

@@ -29,7 +29,11 @@ namespace latent::gmwm {
 
 // Weighting matrix Ω (MATHS §4.2).
 enum class Weights {
-  diagonal,  // Ω = diag(1/Var̂(ν̂_j)), Var̂ = 2ν̂²_j/η_j (η₃ d.o.f., MATHS §2.3), /eff when robust
+  diagonal,  // two-step: first Ω = diag(1/Var̂(ν̂_j)), Var̂ = 2ν̂²_j/η_j (η₃ d.o.f., MATHS §2.3),
+             // then Ω = diag(V(θ̃))⁻¹ with V the analytic covariance of ν̂ at that first fit;
+             // /eff when robust
+  diagonal_eta3,  // one-step: the first step of `diagonal` only (the established implementation's
+                  // Ω; for comparisons with it: its weights follow ν̂, which biases the fit)
   optimal,  // two-step: Ω = V(θ̃)⁻¹, V the full analytic covariance of ν̂ at the first-step fit θ̃
   bootstrap,  // two-step: Ω = V̂⁻¹, V̂ from B parametric-bootstrap series simulated from θ̃
   identity,   // Ω = I (for comparisons only: levels are then weighted by their magnitude)
@@ -41,8 +45,9 @@ std::string_view to_string(Weights w);
 enum class Intervals {
   asymptotic,  // sandwich covariance + delta method, on the transformed scale for bounded
                // parameters
-  bootstrap,   // parametric bootstrap percentile intervals (B replicates, OpenMP, seeded per
-               // replicate)
+  bootstrap,   // parametric bootstrap (B replicates, OpenMP, seeded per replicate): basic
+               // intervals on the transformed scale (docs/gmwm.md); a parameter at a bound gets
+               // the percentile interval, a drift keeps its asymptotic interval
   none,        // point estimates only (fastest)
 };
 std::string_view to_string(Intervals c);
@@ -76,7 +81,7 @@ struct ParameterEstimate {
   std::string name;     // "GM[2].beta", "WN.sigma2", ... (Model::parameter_names())
   std::string unit;     // per-sample unit with the signal unit substituted ("" = unknown unit)
   double value = 0.0;   // per-sample form (GM β in 1/s)
-  double se = 0.0;      // standard error (asymptotic; bootstrap SD with Intervals::bootstrap)
+  double se = 0.0;      // standard error (asymptotic; bootstrap SD with bootstrap intervals)
   double ci_low = 0.0;  // two-sided 1 − alpha interval
   double ci_high = 0.0;
   bool at_bound = false;  // at (numerically) the edge of its domain, or its component negligible
@@ -89,7 +94,8 @@ struct ParameterEstimate {
 
 // A datasheet quantity (MATHS §1.4) of one component, with its interval: the image of the
 // parameter's interval for a quantity of one parameter (GM φ, T_c, AR1 β: stays in its domain),
-// otherwise the delta method, on the log scale for positive quantities; or bootstrap percentiles.
+// otherwise the delta method, on the log scale for positive quantities; with bootstrap intervals,
+// the basic bootstrap on the same scale.
 struct EngineeringEstimate {
   std::size_t component = 0;  // index in the user's model
   std::string name;           // "noise_density", "correlation_time", ...

@@ -41,4 +41,8 @@ struct InverseWeights {
 };
 InverseWeights inverse_weights(const Eigen::MatrixXd& V, double min_eigen_ratio = 1e-10);
 
+// Ω = diag(1/V_jj): the diagonal weights of the second step of Weights::diagonal (MATHS §4.2);
+// `condition` is max V_jj / min V_jj; ok = false if a V_jj is non-positive or non-finite.
+InverseWeights inverse_diagonal_weights(const Eigen::MatrixXd& V);
+
 }  // namespace latent::gmwm
