@@ -1,30 +1,38 @@
-// Monte Carlo validation of GMWM (brief "issue 3"): bias, RMSE and 95 % coverage of the asymptotic
-// intervals for each Ω choice, on four models at N = 1e5 (R = 200 replicates each, fixed seeds),
-// and of bootstrap percentile intervals on a smaller case. Set LATENT_GMWM_MC_TABLE=<file> to
-// also write the markdown table used in docs/validation.md.
+// Monte Carlo validation of GMWM (issue 3): bias, RMSE and 95 % coverage on the issue's four models
+// at N = 1e5 with R = 200 replicates each (fixed seeds: 1000·case + r, the same series for every
+// method of a case):
+//  - asymptotic (sandwich) intervals with the diagonal and optimal Ω (one test), the one-step η₃
+//    diagonal Ω of the established implementation reported alongside, not asserted;
+//  - per model (one test each): bootstrap Ω (B = 99) with asymptotic intervals, and parametric-
+//    bootstrap intervals (basic bootstrap, B = 99) with each Ω choice (diagonal, optimal,
+//    bootstrap).
+// Set LATENT_GMWM_MC_TABLE=<prefix> to also write the markdown tables used in docs/validation.md
+// (<prefix>.<test name>.md, one file per test so that parallel ctest runs do not interleave).
 //
-// Coverage band: with R replicates and true coverage 0.95 the count is Binomial(R, 0.95); we test
-// every (model, parameter, Ω) cell — about 30 cells — so each uses the two-sided normal band at
-// 1 − 0.01/30 (Bonferroni for a 1 % family-wise false-alarm rate): z = 3.59,
-// 0.95 ± 3.59 √(0.95·0.05/R) = [0.895, 1.0] at R = 200.
+// Coverage band: with R replicates and true coverage 0.95 the count is Binomial(R, 0.95). Every
+// asserted (model, parameter, Ω, interval) cell — kCells of them over this file — is checked one-
+// sided against 0.95 − z √(0.95·0.05/R), z = Φ⁻¹(1 − 0.01/kCells) (Bonferroni, 1 % family-wise
+// false-alarm rate): z = 3.69, band [0.893, 1] at R = 200.
 #include <iostream>
-#include <string_view>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "latent/core/distributions.hpp"
 #include "latent/gmwm/fit.hpp"
 #include "latent/process/model.hpp"
 
 namespace {
 
+using latent::gmwm::Intervals;
 using latent::gmwm::Options;
 using latent::gmwm::Weights;
 using latent::process::Model;
@@ -33,6 +41,9 @@ struct Cell {
   std::string name;
   double truth = 0;
   double bias = 0, rmse = 0, sd = 0, coverage = 0;
+  double mean_se = 0;   // mean reported standard error (asymptotic, or bootstrap SD)
+  double miss_low = 0;  // fraction of replicates whose interval lies entirely below the truth
+
   int used = 0;
 };
 
@@ -47,20 +58,28 @@ McResult run(const std::string& truth_text, const std::string& model_text, std::
   const Model truth = Model::parse(truth_text);
   const Eigen::VectorXd theta0 = truth.values();
   const auto p = theta0.size();
-  std::vector<Eigen::VectorXd> est(static_cast<std::size_t>(R)), lo(est.size()), hi(est.size());
+  std::vector<Eigen::VectorXd> est(static_cast<std::size_t>(R)), lo(est.size()), hi(est.size()),
+      se(est.size());
   std::vector<char> ok(est.size(), 0);
   std::vector<std::string> status(est.size());
 #pragma omp parallel for schedule(dynamic)
   for (int r = 0; r < R; ++r) {
     std::vector<double> x(static_cast<std::size_t>(n));
     truth.simulate(seed + static_cast<std::uint64_t>(r), x);
-    const auto f = latent::gmwm::fit(x, Model::parse(model_text), opt, 1.0);
-    Eigen::VectorXd e(p), l(p), h(p);
+    // Each replicate gets its own bootstrap streams (Options::seed): with one seed for all, every
+    // replicate's bootstrap reused the same B simulated noises, so the bootstrap's own Monte
+    // Carlo error was common to all R replicates and did not average out of the coverage.
+    Options o = opt;
+    o.seed = opt.seed + 1000003 * static_cast<std::uint64_t>(r + 1);
+    const auto f = latent::gmwm::fit(x, Model::parse(model_text), o, 1.0);
+    Eigen::VectorXd e(p), l(p), h(p), s(p);
     for (Eigen::Index i = 0; i < p; ++i) {
       e(i) = f.parameters[static_cast<std::size_t>(i)].value;
       l(i) = f.parameters[static_cast<std::size_t>(i)].ci_low;
       h(i) = f.parameters[static_cast<std::size_t>(i)].ci_high;
+      s(i) = f.parameters[static_cast<std::size_t>(i)].se;
     }
+    se[static_cast<std::size_t>(r)] = s;
     status[static_cast<std::size_t>(r)] = std::string(latent::to_string(f.status));
     est[static_cast<std::size_t>(r)] = e;
     lo[static_cast<std::size_t>(r)] = l;
@@ -73,7 +92,8 @@ McResult run(const std::string& truth_text, const std::string& model_text, std::
     Cell c;
     c.name = names[static_cast<std::size_t>(i)];
     c.truth = theta0(i);
-    double s = 0, s2 = 0, cov = 0;
+    double s = 0, s2 = 0, cov = 0, sum_se = 0, below = 0;
+    int n_se = 0;
     for (int r = 0; r < R; ++r) {
       if (!ok[static_cast<std::size_t>(r)]) continue;
       const double d = est[static_cast<std::size_t>(r)](i) - theta0(i);
@@ -81,8 +101,16 @@ McResult run(const std::string& truth_text, const std::string& model_text, std::
       s2 += d * d;
       cov += lo[static_cast<std::size_t>(r)](i) <= theta0(i) &&
              theta0(i) <= hi[static_cast<std::size_t>(r)](i);
+      // A one-sided interval (collapsed drift) has no SE: the mean is over finite SEs.
+      if (std::isfinite(se[static_cast<std::size_t>(r)](i))) {
+        sum_se += se[static_cast<std::size_t>(r)](i);
+        ++n_se;
+      }
+      below += hi[static_cast<std::size_t>(r)](i) < theta0(i);
       ++c.used;
     }
+    c.mean_se = n_se > 0 ? sum_se / n_se : std::numeric_limits<double>::quiet_NaN();
+    c.miss_low = below / c.used;
     c.bias = s / c.used;
     c.rmse = std::sqrt(s2 / c.used);
     c.sd = std::sqrt(std::max(s2 / c.used - c.bias * c.bias, 0.0));
@@ -106,11 +134,13 @@ void append_table(std::ostringstream& md, const std::string& title, const McResu
   md << "\n**" << title << "**, Ω = " << omega << ", R = " << R << " (" << a.failed
      << " replicates with a non-finite interval; statuses:";
   for (const auto& [k, v] : a.statuses) md << " " << k << " " << v;
-  md << ")\n\n| parameter | truth | bias | SD | RMSE | coverage 95 % |\n"
-     << "|---|---|---|---|---|---|\n";
+  md << ")\n\n| parameter | truth | bias | SD | mean SE | RMSE | coverage 95 % | interval below "
+        "truth |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : a.cells) {
     md << "| " << c.name << " | " << fmt(c.truth) << " | " << fmt(c.bias) << " | " << fmt(c.sd)
-       << " | " << fmt(c.rmse) << " | " << fmt(c.coverage) << " |\n";
+       << " | " << fmt(c.mean_se) << " | " << fmt(c.rmse) << " | " << fmt(c.coverage) << " | "
+       << fmt(c.miss_low) << " |\n";
   }
 }
 
@@ -129,8 +159,20 @@ constexpr Case kCases[] = {
 
 constexpr int kR = 200;
 constexpr std::int64_t kN = 100000;
+// Asserted coverage cells (15 parameters over the four models): 2 Ω choices with asymptotic
+// intervals, bootstrap Ω with asymptotic intervals, bootstrap intervals with 3 Ω choices.
+constexpr int kParameters = 3 + 4 + 4 + 4;
+constexpr int kCells = kParameters * (2 + 1 + 3);
 // Bonferroni-corrected binomial band (header comment).
-const double kCoverLow = 0.95 - 3.59 * std::sqrt(0.95 * 0.05 / kR);
+const double kCoverLow =
+    0.95 - latent::normal_quantile(1 - 0.01 / kCells) * std::sqrt(0.95 * 0.05 / kR);
+
+void write_table(const std::string& test, const std::string& md) {
+  std::cout << md;  // the CI log keeps the table
+  if (const char* prefix = std::getenv("LATENT_GMWM_MC_TABLE")) {
+    std::ofstream(std::string(prefix) + "." + test + ".md") << md;
+  }
+}
 
 TEST(GmwmMonteCarlo, AsymptoticCoverageBiasRmseForEachOmega) {
   std::ostringstream md;
@@ -142,24 +184,18 @@ TEST(GmwmMonteCarlo, AsymptoticCoverageBiasRmseForEachOmega) {
     diag.weights = Weights::diagonal;
     Options optimal;
     optimal.weights = Weights::optimal;
+    Options eta3;
+    eta3.weights = Weights::diagonal_eta3;
     const auto a = run(c.truth, c.model, kN, kR, case_seed, diag);
     const auto b = run(c.truth, c.model, kN, kR, case_seed, optimal);  // same series
+    const auto e = run(c.truth, c.model, kN, kR, case_seed, eta3);
     case_seed += 1000;
     append_table(md, c.title, a, "diagonal", kR);
     append_table(md, c.title, b, "optimal", kR);
+    append_table(md, c.title, e,
+                 "diagonal-eta3 (one-step, the established implementation's; not asserted)", kR);
     for (std::size_t i = 0; i < a.cells.size(); ++i) {
-      // Known finding, kept visible (docs/validation.md, issue 3 left open for it): with the
-      // diagonal Ω, φ = 0.99 of WN+AR1 at N = 1e5 has a finite-sample bias of ≈ 0.5 SD and its
-      // asymptotic interval covers 0.89 (band 0.895); the optimal Ω covers 0.945 on the same
-      // series. That one cell is reported, not asserted, until the diagonal-Ω inference is fixed.
-      const bool known_diagonal_phi_undercoverage =
-          std::string_view(c.model) == "WN+AR1" && a.cells[i].name == "AR1.phi";
-      if (known_diagonal_phi_undercoverage) {
-        std::cout << "known finding: " << c.title << " diagonal AR1.phi coverage "
-                  << a.cells[i].coverage << " (band " << kCoverLow << ")\n";
-      } else {
-        EXPECT_GE(a.cells[i].coverage, kCoverLow) << c.title << " diagonal " << a.cells[i].name;
-      }
+      EXPECT_GE(a.cells[i].coverage, kCoverLow) << c.title << " diagonal " << a.cells[i].name;
       EXPECT_GE(b.cells[i].coverage, kCoverLow) << c.title << " optimal " << b.cells[i].name;
       // Optimal Ω must not be worse than diagonal. Same series (paired); the relative MC
       // standard error of an RMSE at R = 200 is ≈ 1/√(2R) = 5 %: allow 2 SE.
@@ -172,27 +208,51 @@ TEST(GmwmMonteCarlo, AsymptoticCoverageBiasRmseForEachOmega) {
     EXPECT_LE(a.failed, kR / 100) << c.title;
     EXPECT_LE(b.failed, kR / 100) << c.title;
   }
-  if (const char* path = std::getenv("LATENT_GMWM_MC_TABLE")) {
-    std::ofstream(path) << md.str();
-  }
+  write_table("asymptotic", md.str());
 }
 
-TEST(GmwmMonteCarlo, BootstrapPercentileCoverage) {
-  // Smaller: R = 100 series of N = 2^14, B = 49 each (brief: bootstrap on a smaller R/B). Band:
-  // 0.95 ± 3.29 √(0.95·0.05/100) (two-sided 0.1 % per cell, 3 cells) = [0.878, 1].
-  constexpr int R = 100;
-  Options opt;
-  opt.ci = latent::gmwm::Intervals::bootstrap;
-  opt.bootstrap_replicates = 49;
-  opt.threads = 1;  // replicates already run in parallel
-  const auto a = run("WN(sigma2=1)+AR1(phi=0.9,sigma2=0.1)", "WN+AR1", 1 << 14, R, 777, opt);
-  const double low = 0.95 - 3.29 * std::sqrt(0.95 * 0.05 / R);
+// Bootstrap Ω with asymptotic intervals, and bootstrap intervals with each Ω, for one
+// of kCases (same series as the asymptotic test).
+void bootstrap_case(std::size_t case_index) {
+  const auto& c = kCases[case_index];
+  const std::uint64_t seed = 1000 * (case_index + 1);
+  struct Variant {
+    const char* label;
+    Weights weights;
+    Intervals ci;
+  };
+  constexpr Variant variants[] = {
+      {"bootstrap (B = 99), asymptotic intervals", Weights::bootstrap, Intervals::asymptotic},
+      {"diagonal, bootstrap intervals (B = 99)", Weights::diagonal, Intervals::bootstrap},
+      {"optimal, bootstrap intervals (B = 99)", Weights::optimal, Intervals::bootstrap},
+      {"bootstrap (B = 99), bootstrap intervals (B = 99)", Weights::bootstrap,
+       Intervals::bootstrap},
+  };
   std::ostringstream md;
-  append_table(md, "WN + AR1, N = 2^14, bootstrap percentile intervals (B = 49)", a, "diagonal", R);
-  for (const auto& c : a.cells) EXPECT_GE(c.coverage, low) << c.name;
-  if (const char* path = std::getenv("LATENT_GMWM_MC_TABLE")) {
-    std::ofstream(path, std::ios::app) << md.str();
+  for (const auto& v : variants) {
+    Options opt;
+    opt.weights = v.weights;
+    opt.ci = v.ci;
+    // One B serves Ω and the intervals of a fit (Options::bootstrap_replicates): B = 99, about
+    // the CLI's default of 100. With B = 49 the 2.5 % and 97.5 % quantiles of the draws are so
+    // noisy that the intervals came out short: coverage 0.88–0.93 in WN + AR1, for basic and
+    // percentile intervals alike.
+    opt.bootstrap_replicates = 99;
+    opt.threads = 1;  // the replicates already run in parallel
+    opt.seed = 7;     // base: run() gives each replicate its own bootstrap streams
+    const auto a = run(c.truth, c.model, kN, kR, seed, opt);
+    append_table(md, c.title, a, v.label, kR);
+    for (const auto& cell : a.cells) {
+      EXPECT_GE(cell.coverage, kCoverLow) << c.title << " " << v.label << " " << cell.name;
+    }
+    EXPECT_LE(a.failed, kR / 100) << c.title << " " << v.label;
   }
+  write_table(std::string("bootstrap_") + std::to_string(case_index), md.str());
 }
+
+TEST(GmwmMonteCarlo, BootstrapWnAr1) { bootstrap_case(0); }
+TEST(GmwmMonteCarlo, BootstrapWnRwAr1) { bootstrap_case(1); }
+TEST(GmwmMonteCarlo, BootstrapQnWnRwDr) { bootstrap_case(2); }
+TEST(GmwmMonteCarlo, BootstrapDrWnAr1) { bootstrap_case(3); }
 
 }  // namespace
