@@ -36,6 +36,7 @@ struct Summary {
   int with_intervals = 0;
   double seconds = 0, iterations = 0, loglik_gap = 0;
   int failures = 0;
+  int at_bound = 0;  // GMWM: status at_bound (not counted in failures)
 };
 
 std::string mean_sd(const std::vector<Eigen::VectorXd>& th, int i, const char* fmt_spec) {
@@ -114,7 +115,11 @@ int main(int argc, char** argv) {
       const auto g = latent::gmwm::fit(s, spec, gopt);
       gm.theta.push_back(g.theta);
       gm.seconds += g.timings.total, gm.iterations += g.diagnostics.iterations;
-      gm.failures += g.status != latent::Status::ok;
+      // A component at a bound (a drift collapsed to 0) is a reported outcome with intervals,
+      // not a failure: counted apart.
+      const bool gm_bound = g.status == latent::Status::at_bound;
+      gm.failures += g.status != latent::Status::ok && !gm_bound;
+      gm.at_bound += gm_bound;
       if (g.status != latent::Status::ok)
         notes.push_back(fmt::format("N = {}, replicate {}, GMWM: {}", N, r, g.message));
       if (m.status != latent::Status::ok)
@@ -138,7 +143,8 @@ int main(int argc, char** argv) {
                  static_cast<double>(N), name, R, mean_sd(sum->theta, 0, "{:.3e}"),
                  mean_sd(sum->theta, 1, "{:.4f}"), mean_sd(sum->theta, 2, "{:.4f}"),
                  mean_sd(sum->theta, 3, "{:.4f}"), cov, sum->seconds / R, sum->iterations / R, gap,
-                 sum->failures);
+                 sum->at_bound > 0 ? fmt::format("{} ({} at bound)", sum->failures, sum->at_bound)
+                                   : fmt::format("{}", sum->failures));
     }
     std::fflush(stdout);
   }
