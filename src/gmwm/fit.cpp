@@ -113,6 +113,48 @@ SeriesScreen screen_series(std::span<const double> x) {
   return out;
 }
 
+// On the log ω² scale of the optimiser a drift that collapsed towards 0 cannot come back
+// (∂ν/∂(log ω²) = ω²·ν_DR(1) vanishes), although a non-zero ω may have the lower objective: the
+// relative-criterion refinement of a start can collapse it on the way (QN + WN + RW + DR, N = 1e5:
+// on 4–6 of 200 series the automatic fit ended above a start at the truth). For each negligible
+// drift of the fitted (canonical) model, restart it at fractions of the largest ω the WV allows
+// (DR alone ≤ ν̂ at every level), the other parameters where they are, and keep a lower objective.
+void revive_collapsed_drifts(process::Model& m, const std::vector<double>& taus,
+                             const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& omega,
+                             const Eigen::MatrixXd& R, int max_iterations, double drift_sign,
+                             detail::OptimiseResult& result) {
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    if (m[k].code() != "DR" || m[k].size() != 1 || !m[k].has_values()) continue;
+    const double w = m[k].values()(0);
+    auto unit = m[k].clone();  // ν_DR(τ; ω = 1): ω² underflows for a collapsed drift
+    unit->set_values(Eigen::VectorXd::Constant(1, 1.0));
+    double w_max = std::numeric_limits<double>::infinity();
+    bool negligible = true;
+    for (std::size_t j = 0; j < taus.size(); ++j) {
+      const double nu1 = unit->wavelet_variance(taus[j]);
+      const auto jj = static_cast<Eigen::Index>(j);
+      negligible = negligible && w * w * nu1 < 1e-6 * nu_hat(jj);
+      if (nu1 > 0) w_max = std::min(w_max, std::sqrt(nu_hat(jj) / nu1));
+    }
+    if (!negligible || !std::isfinite(w_max)) continue;
+    double best = weighted_objective(nu_hat, m.wavelet_variance(taus), omega);
+    const double sign = w < 0 ? -1.0 : (w > 0 ? 1.0 : drift_sign);
+    for (const double frac : {0.3, 0.1, 0.03}) {
+      process::Model trial(m);
+      Eigen::VectorXd v(1);
+      v(0) = sign * frac * w_max;
+      trial[k].set_values(v);
+      const auto res = detail::optimise(trial, taus, nu_hat, R, max_iterations);
+      const double f = weighted_objective(nu_hat, trial.wavelet_variance(taus), omega);
+      if (res.usable && f < best * (1 - 1e-12)) {
+        best = f;
+        m = std::move(trial);
+        result = res;
+      }
+    }
+  }
+}
+
 Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in,
              const Options& opt, double drift_sign, std::string unit, Clock::time_point t_start,
              double wv_seconds) {
@@ -257,6 +299,8 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
     out.status = Status::numerical_failure;
     out.message = "the optimiser produced no finite objective from any start";
     best = starts[ranked.front().second];
+  } else {
+    revive_collapsed_drifts(best, taus, nu_hat, omega, R, opt.max_iterations, drift_sign, best_res);
   }
   best = best.canonical_order();
   out.timings.optimise += seconds_since(t0);
@@ -304,8 +348,9 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
     t0 = Clock::now();
     if (iw.ok) {
       process::Model m(best);
-      const auto res = detail::optimise(m, taus, nu_hat, R, opt.max_iterations);
+      auto res = detail::optimise(m, taus, nu_hat, R, opt.max_iterations);
       if (res.usable) {
+        revive_collapsed_drifts(m, taus, nu_hat, omega, R, opt.max_iterations, drift_sign, res);
         best = m.canonical_order();
         best_res = res;
       }

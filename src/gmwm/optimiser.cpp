@@ -1,6 +1,8 @@
 #include "optimiser.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -14,12 +16,14 @@ namespace {
 // no sign (MATHS 9: the sign comes from the data), and on the ω scale the Gauss-Newton model
 // degenerates as ω → 0 (∂ν/∂ω = 2ω·ν_DR(1) vanishes), so a drift the data does not support crept
 // towards 0 until the iteration limit. On log ω² it collapses in a few steps, as a variance does.
+// A drift in `held` (collapsed, see below) stays on the identity scale and is held constant.
 class Coordinates {
  public:
-  explicit Coordinates(const process::Model& model) {
+  Coordinates(const process::Model& model, const std::vector<Eigen::Index>& held) {
     for (std::size_t k = 0; k < model.size(); ++k) {
       if (model[k].code() != "DR" || model[k].size() != 1 || !model[k].has_values()) continue;
       const auto i = static_cast<Eigen::Index>(model.parameter_offset(k));
+      if (std::find(held.begin(), held.end(), i) != held.end()) continue;
       const double w = model[k].values()(0);
       if (w != 0.0 && std::isfinite(w)) drifts_.push_back({i, w < 0 ? -1.0 : 1.0});
     }
@@ -100,6 +104,34 @@ class WvCost final : public ceres::CostFunction {
   const Eigen::MatrixXd& R_;
 };
 
+// Parameter indices of the drifts whose WV is below 1e-6 of ν̂ at every level: collapsed. On the
+// log ω² scale such a drift sits at x ≪ 0 with a zero Jacobian column, and ‖x‖ (which Ceres's
+// relative step test uses) is then dominated by it: Levenberg–Marquardt stopped on "parameter
+// tolerance" with the other parameters 2 % short of their optimum (QN + WN + RW + DR). Held
+// constant instead, the others converge.
+std::vector<Eigen::Index> collapsed_drifts(const process::Model& model,
+                                           std::span<const double> taus,
+                                           const Eigen::VectorXd& nu_hat) {
+  std::vector<Eigen::Index> out;
+  for (std::size_t k = 0; k < model.size(); ++k) {
+    if (model[k].code() != "DR" || model[k].size() != 1 || !model[k].has_values()) continue;
+    const double w = model[k].values()(0);
+    auto unit = model[k].clone();  // ν_DR(τ; ω = 1): ω² itself may underflow
+    unit->set_values(Eigen::VectorXd::Constant(1, 1.0));
+    bool negligible = true;
+    for (std::size_t j = 0; j < taus.size() && negligible; ++j)
+      negligible =
+          w * w * unit->wavelet_variance(taus[j]) < 1e-6 * nu_hat(static_cast<Eigen::Index>(j));
+    if (negligible) out.push_back(static_cast<Eigen::Index>(model.parameter_offset(k)));
+  }
+  return out;
+}
+
+// One Levenberg–Marquardt solve with the `held` parameters constant.
+OptimiseResult solve(process::Model& model, std::span<const double> taus,
+                     const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R, int max_iterations,
+                     const std::vector<Eigen::Index>& held);
+
 }  // namespace
 
 Eigen::MatrixXd residual_matrix(const Eigen::MatrixXd& omega) {
@@ -111,9 +143,40 @@ Eigen::MatrixXd residual_matrix(const Eigen::MatrixXd& omega) {
 OptimiseResult optimise(process::Model& model, std::span<const double> taus,
                         const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R,
                         int max_iterations) {
+  const auto held = collapsed_drifts(model, taus, nu_hat);
+  auto out = solve(model, taus, nu_hat, R, max_iterations, held);
+  if (!out.usable) return out;
+  // A drift that collapsed during this solve: hold it and polish the others.
+  const auto now = collapsed_drifts(model, taus, nu_hat);
+  if (now.size() > held.size()) {
+    process::Model polished(model);
+    const auto again = solve(polished, taus, nu_hat, R, max_iterations, now);
+    if (again.usable && again.objective <= out.objective) {
+      model = std::move(polished);
+      const int first = out.iterations;
+      out = again;
+      out.iterations += first;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+OptimiseResult solve(process::Model& model, std::span<const double> taus,
+                     const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R, int max_iterations,
+                     const std::vector<Eigen::Index>& held) {
   OptimiseResult out;
   const Eigen::VectorXd u = model.to_unconstrained();
-  const Coordinates coords(model);
+  if (static_cast<Eigen::Index>(held.size()) >= u.size()) {  // nothing to optimise
+    const Eigen::VectorXd r = R * (nu_hat - model.wavelet_variance(taus));
+    out.objective = r.squaredNorm();
+    out.converged = true;
+    out.usable = r.allFinite();
+    out.termination = "every parameter held";
+    return out;
+  }
+  const Coordinates coords(model, held);
   const Eigen::VectorXd x0 = coords.to_x(u);
   std::vector<double> x(x0.data(), x0.data() + x0.size());
   ceres::Problem::Options popt;
@@ -137,6 +200,10 @@ OptimiseResult optimise(process::Model& model, std::span<const double> taus,
     }
   }
   problem.AddResidualBlock(cost, nullptr, x.data());
+  if (!held.empty()) {
+    std::vector<int> constant(held.begin(), held.end());
+    problem.SetManifold(x.data(), new ceres::SubsetManifold(static_cast<int>(x.size()), constant));
+  }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = max_iterations;
@@ -164,5 +231,7 @@ OptimiseResult optimise(process::Model& model, std::span<const double> taus,
   out.objective = 2.0 * summary.final_cost;  // Ceres minimises ½‖r‖²
   return out;
 }
+
+}  // namespace
 
 }  // namespace latent::gmwm::detail

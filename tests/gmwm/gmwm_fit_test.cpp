@@ -71,6 +71,11 @@ TEST(GmwmFit, AutomaticStartIsAtLeastAsGoodAsTruthStart) {
       {"DR(omega=5e-5)+WN(sigma2=1)+AR1(phi=0.6,sigma2=0.1)", "DR+WN+AR1", 1 << 16, 4},
       {"WN(sigma2=1)+GM(beta=0.2,sigma2_gm=0.3)+GM(beta=0.002,sigma2_gm=0.1)", "WN+2*GM", 1 << 16,
        5},
+      // Series of the QN + WN + RW + DR Monte Carlo (gmwm_mc_test.cpp, replicate 64) on which the
+      // drift collapsed in the automatic fit (objective 5.29 with the diagonal Ω, 11.83 with the
+      // optimal Ω) while ω ≈ 5e-5 does better (4.60, 10.24): caught by the collapsed-drift
+      // restart.
+      {"QN(q2=2)+WN(sigma2=1)+RW(gamma2=1e-4)+DR(omega=1e-4)", "QN+WN+RW+DR", 100000, 3064},
   };
   for (const auto& c : cases) {
     const auto x = simulate(c.truth, c.n, c.seed);

@@ -50,17 +50,20 @@ struct Cell {
 struct McResult {
   std::vector<Cell> cells;
   int failed = 0;
+  // Series on which the automatic start reached a higher objective than a start at the truth
+  // (issue 3: "on every test series"), under the same Ω; counted when check_basin.
+  int basin_misses = 0;
   std::map<std::string, int> statuses;  // Fit::status counts
 };
 
 McResult run(const std::string& truth_text, const std::string& model_text, std::int64_t n, int R,
-             std::uint64_t seed, Options opt) {
+             std::uint64_t seed, Options opt, bool check_basin = false) {
   const Model truth = Model::parse(truth_text);
   const Eigen::VectorXd theta0 = truth.values();
   const auto p = theta0.size();
   std::vector<Eigen::VectorXd> est(static_cast<std::size_t>(R)), lo(est.size()), hi(est.size()),
       se(est.size());
-  std::vector<char> ok(est.size(), 0);
+  std::vector<char> ok(est.size(), 0), basin_miss(est.size(), 0);
   std::vector<std::string> status(est.size());
 #pragma omp parallel for schedule(dynamic)
   for (int r = 0; r < R; ++r) {
@@ -72,6 +75,17 @@ McResult run(const std::string& truth_text, const std::string& model_text, std::
     Options o = opt;
     o.seed = opt.seed + 1000003 * static_cast<std::uint64_t>(r + 1);
     const auto f = latent::gmwm::fit(x, Model::parse(model_text), o, 1.0);
+    if (check_basin) {
+      // The truth-start fit minimises under the automatic fit's Ω (a two-step Ω depends on the
+      // first fit's last digits); 1e-9 relative is the optimiser's stopping tolerance.
+      Options t;
+      t.weights = Weights::user;
+      t.omega = f.omega;
+      t.use_start = true;
+      t.ci = Intervals::none;
+      const auto g = latent::gmwm::fit(x, truth, t, 1.0);
+      basin_miss[static_cast<std::size_t>(r)] = f.objective > g.objective * (1 + 1e-9) + 1e-300;
+    }
     Eigen::VectorXd e(p), l(p), h(p), s(p);
     for (Eigen::Index i = 0; i < p; ++i) {
       e(i) = f.parameters[static_cast<std::size_t>(i)].value;
@@ -118,6 +132,7 @@ McResult run(const std::string& truth_text, const std::string& model_text, std::
     out.cells.push_back(c);
   }
   for (char o : ok) out.failed += !o;
+  for (char b : basin_miss) out.basin_misses += b;
   for (const auto& st : status) ++out.statuses[st];
   return out;
 }
@@ -186,8 +201,8 @@ TEST(GmwmMonteCarlo, AsymptoticCoverageBiasRmseForEachOmega) {
     optimal.weights = Weights::optimal;
     Options eta3;
     eta3.weights = Weights::diagonal_eta3;
-    const auto a = run(c.truth, c.model, kN, kR, case_seed, diag);
-    const auto b = run(c.truth, c.model, kN, kR, case_seed, optimal);  // same series
+    const auto a = run(c.truth, c.model, kN, kR, case_seed, diag, true);
+    const auto b = run(c.truth, c.model, kN, kR, case_seed, optimal, true);  // same series
     const auto e = run(c.truth, c.model, kN, kR, case_seed, eta3);
     case_seed += 1000;
     append_table(md, c.title, a, "diagonal", kR);
@@ -207,6 +222,12 @@ TEST(GmwmMonteCarlo, AsymptoticCoverageBiasRmseForEachOmega) {
     // at most 1 % of R.
     EXPECT_LE(a.failed, kR / 100) << c.title;
     EXPECT_LE(b.failed, kR / 100) << c.title;
+    // The optimiser found the basin on every series (not a statistical bound: zero).
+    EXPECT_EQ(a.basin_misses, 0) << c.title << " diagonal";
+    EXPECT_EQ(b.basin_misses, 0) << c.title << " optimal";
+    md << "\nAutomatic start vs a start at the truth (same Ω), " << c.title
+       << ": objective higher on " << a.basin_misses << " (diagonal) and " << b.basin_misses
+       << " (optimal) of " << kR << " series.\n";
   }
   write_table("asymptotic", md.str());
 }
