@@ -116,9 +116,10 @@ SeriesScreen screen_series(std::span<const double> x) {
 // On the log ω² scale of the optimiser a drift that collapsed towards 0 cannot come back
 // (∂ν/∂(log ω²) = ω²·ν_DR(1) vanishes), although a non-zero ω may have the lower objective: the
 // relative-criterion refinement of a start can collapse it on the way (QN + WN + RW + DR, N = 1e5:
-// on 4–6 of 200 series the automatic fit ended above a start at the truth). For each negligible
-// drift of the fitted (canonical) model, restart it at fractions of the largest ω the WV allows
-// (DR alone ≤ ν̂ at every level), the other parameters where they are, and keep a lower objective.
+// on 4–6 of 200 series the automatic fit ended above a start at the truth). For each
+// weak drift of the fitted (canonical) model, restart it at fractions of the largest ω the WV
+// allows (DR alone ≤ ν̂ at every level), the other parameters where they are, and keep a lower
+// objective.
 void revive_collapsed_drifts(process::Model& m, const std::vector<double>& taus,
                              const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& omega,
                              const Eigen::MatrixXd& R, int max_iterations, double drift_sign,
@@ -129,14 +130,18 @@ void revive_collapsed_drifts(process::Model& m, const std::vector<double>& taus,
     auto unit = m[k].clone();  // ν_DR(τ; ω = 1): ω² underflows for a collapsed drift
     unit->set_values(Eigen::VectorXd::Constant(1, 1.0));
     double w_max = std::numeric_limits<double>::infinity();
-    bool negligible = true;
+    // Weak (< 1 % of ν̂ at every level), not only negligible: where the optimiser stops on the way
+    // to the collapse depends on the last bits (an ASan build stopped short of the 1e-6 level on a
+    // series where Release collapsed fully), and a restart that does not lower the objective is
+    // simply discarded.
+    bool weak = true;
     for (std::size_t j = 0; j < taus.size(); ++j) {
       const double nu1 = unit->wavelet_variance(taus[j]);
       const auto jj = static_cast<Eigen::Index>(j);
-      negligible = negligible && w * w * nu1 < 1e-6 * nu_hat(jj);
+      weak = weak && w * w * nu1 < 1e-2 * nu_hat(jj);
       if (nu1 > 0) w_max = std::min(w_max, std::sqrt(nu_hat(jj) / nu1));
     }
-    if (!negligible || !std::isfinite(w_max)) continue;
+    if (!weak || !std::isfinite(w_max)) continue;
     double best = weighted_objective(nu_hat, m.wavelet_variance(taus), omega);
     const double sign = w < 0 ? -1.0 : (w > 0 ? 1.0 : drift_sign);
     for (const double frac : {0.3, 0.1, 0.03}) {
