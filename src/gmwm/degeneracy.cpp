@@ -65,7 +65,7 @@ std::vector<Absorbed> absorb_degenerate_gms(process::Model& m) {
       for (std::size_t l = 0; l < k && into == m.size(); ++l) {
         if (m[l].code() != "GM" || !m[l].has_values() || emptied[l]) continue;
         const double bl = m[l].values()(0);
-        if (std::abs(v(0) - bl) <= 1e-6 * std::max(v(0), bl)) into = l;
+        if (same_beta(v(0), bl)) into = l;
       }
     }
     if (into == m.size() || !(v(1) > kAbsorbedVariance)) continue;

@@ -1,6 +1,8 @@
 #pragma once
 // Gauss–Markov components that degenerated during a fit (internal): a GM at the edge of its
 // domain is indistinguishable from another process over the record and is reported at a bound.
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,10 @@ GmDegeneracy gm_degeneracy(const process::Process& c, const Eigen::VectorXd& val
 // drop it or use RW/RC".
 std::string describe_degeneracy(const std::string& component_name, GmDegeneracy kind, double beta,
                                 double rate_hz, double n_samples);
+
+// Two GMs with the same β (relative 1e-6, far below any β's standard error) have proportional WV
+// columns in σ²: only the sum of their variances is identified.
+inline bool same_beta(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(a, b); }
 
 // "%.2g" of v, for messages.
 std::string sci(double v);

@@ -127,21 +127,13 @@ void revive_collapsed_drifts(process::Model& m, const std::vector<double>& taus,
   for (std::size_t k = 0; k < m.size(); ++k) {
     if (m[k].code() != "DR" || m[k].size() != 1 || !m[k].has_values()) continue;
     const double w = m[k].values()(0);
-    auto unit = m[k].clone();  // ν_DR(τ; ω = 1): ω² underflows for a collapsed drift
-    unit->set_values(Eigen::VectorXd::Constant(1, 1.0));
-    double w_max = std::numeric_limits<double>::infinity();
-    // Weak (< 1 % of ν̂ at every level), not only negligible: where the optimiser stops on the way
-    // to the collapse depends on the last bits (an ASan build stopped short of the 1e-6 level on a
-    // series where Release collapsed fully), and a restart that does not lower the objective is
-    // simply discarded.
-    bool weak = true;
-    for (std::size_t j = 0; j < taus.size(); ++j) {
-      const double nu1 = unit->wavelet_variance(taus[j]);
-      const auto jj = static_cast<Eigen::Index>(j);
-      weak = weak && w * w * nu1 < 1e-2 * nu_hat(jj);
-      if (nu1 > 0) w_max = std::min(w_max, std::sqrt(nu_hat(jj) / nu1));
-    }
-    if (!weak || !std::isfinite(w_max)) continue;
+    // Weak (< 1 % of ν̂ at every level), not only collapsed (< 1e-6): where the optimiser stops on
+    // the way to the collapse depends on the last bits (an ASan build stopped short of the 1e-6
+    // level on a series where Release collapsed fully), and a restart that does not lower the
+    // objective is simply discarded.
+    double w_max = 0;
+    if (!(detail::drift_share(m[k], taus, nu_hat, &w_max) < 1e-2) || !std::isfinite(w_max))
+      continue;
     double best = weighted_objective(nu_hat, m.wavelet_variance(taus), omega);
     const double sign = w < 0 ? -1.0 : (w > 0 ? 1.0 : drift_sign);
     for (const double frac : {0.3, 0.1, 0.03}) {

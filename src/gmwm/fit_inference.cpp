@@ -72,22 +72,35 @@ std::string substitute_unit(std::string u, const std::string& unit) {
   return u;
 }
 
-// Basic bootstrap interval of an estimate on the scale u (to: value → u, from: u → value):
-// [from(2û − q_{1−a}), from(2û − q_a)] with q the quantiles of the draws' u, ordered.
-template <class To, class From>
+// Basic bootstrap interval of an estimate on the transformed scale u of domain d:
+// [u⁻¹(2û − u*_{1−a}), u⁻¹(2û − u*_{a})], ordered; draws whose u is not finite are dropped.
 std::pair<double, double> basic_interval(double estimate, const std::vector<double>& draws,
-                                         double a, To to, From from) {
+                                         double a, process::Domain d) {
   std::vector<double> u;
   u.reserve(draws.size());
   for (double v : draws) {
-    const double t = to(v);
+    const double t = to_u(v, d);
     if (std::isfinite(t)) u.push_back(t);
   }
-  const double uh = to(estimate);
+  const double uh = to_u(estimate, d);
   if (u.size() < 2 || !std::isfinite(uh)) return {kNaN, kNaN};
-  const double lo = from(2 * uh - percentile(u, 1 - a));
-  const double hi = from(2 * uh - percentile(u, a));
+  const double lo = from_u(2 * uh - percentile(u, 1 - a), d);
+  const double hi = from_u(2 * uh - percentile(u, a), d);
   return {std::min(lo, hi), std::max(lo, hi)};
+}
+
+// The interval of a one-parameter engineering quantity `ev` of user component k as the image of
+// that parameter's interval (process::engineering_interval_from_parameter); false otherwise.
+bool image_interval(const Fit& out, const std::vector<Eigen::Index>& off, std::size_t k,
+                    const process::EngineeringValue& ev, double& lo, double& hi) {
+  const Eigen::Index nk = off[k + 1] - off[k];
+  Eigen::VectorXd lo_k(nk), hi_k(nk);
+  for (Eigen::Index i = 0; i < nk; ++i) {
+    lo_k(i) = out.parameters[static_cast<std::size_t>(off[k] + i)].ci_low;
+    hi_k(i) = out.parameters[static_cast<std::size_t>(off[k] + i)].ci_high;
+  }
+  return process::engineering_interval_from_parameter(out.model[k], ev, out.unit, lo_k, hi_k, lo,
+                                                      hi);
 }
 
 void set_status(Fit& out, Status s, const std::string& msg) {
@@ -129,15 +142,14 @@ void infer(const InferenceInput& in, Fit& out) {
   std::string bound_names, degenerate_msg;
   const auto names = user.parameter_names();
   const double n_samples = static_cast<double>(std::max<std::int64_t>(in.wv.n, 1));
-  // Two GMs with the same β (relative 1e-6, far below any β's standard error) have proportional
-  // WV columns in σ²: only their sum is identified. The later one is reported at a bound.
+  // Two GMs with the same β (same_beta): the later one is reported at a bound.
   std::vector<std::size_t> duplicate_of(user.size(), user.size());
   for (std::size_t k = 0; k < user.size(); ++k) {
     if (user[k].code() != "GM") continue;
     for (std::size_t l = 0; l < k; ++l) {
       if (user[l].code() != "GM" || duplicate_of[l] != user.size()) continue;
       const double bk = out.theta(off[k]), bl = out.theta(off[l]);
-      if (std::abs(bk - bl) <= 1e-6 * std::max(bk, bl)) {
+      if (same_beta(bk, bl)) {
         duplicate_of[k] = l;
         break;
       }
@@ -171,9 +183,7 @@ void infer(const InferenceInput& in, Fit& out) {
     const auto kind = gm_degeneracy(user[k], out.theta.segment(off[k], off[k + 1] - off[k]),
                                     n_samples, negligible);
     const bool duplicate = duplicate_of[k] != user.size();
-    if (!absorbed_msg[k].empty()) {
-      degenerate_msg += (degenerate_msg.empty() ? "" : "; ") + absorbed_msg[k];
-    } else if (duplicate) {
+    if (duplicate && absorbed_msg[k].empty()) {
       degenerate_msg += (degenerate_msg.empty() ? "" : "; ") + component_name(k) +
                         ": same correlation time as " + component_name(duplicate_of[k]) +
                         ": the two act as one GM; drop one";
@@ -202,7 +212,7 @@ void infer(const InferenceInput& in, Fit& out) {
       for (Eigen::Index i = off[k]; i < off[k + 1]; ++i) held[static_cast<std::size_t>(i)] = true;
     }
     if (!absorbed_msg[k].empty()) {
-      // message above
+      degenerate_msg += (degenerate_msg.empty() ? "" : "; ") + absorbed_msg[k];
     } else if (kind != GmDegeneracy::none) {
       degenerate_msg += (degenerate_msg.empty() ? "" : "; ") +
                         describe_degeneracy(component_name(k), kind, out.theta(off[k]),
@@ -419,13 +429,7 @@ void infer(const InferenceInput& in, Fit& out) {
       // β = −f ln φ) takes the image of that parameter's interval, itself computed on the
       // transformed scale (MATHS 4.4): the same coverage, and it stays in the quantity's domain
       // (a log-scale delta interval of φ ≈ 1 exceeded 1).
-      Eigen::VectorXd lo_k(nk), hi_k(nk);
-      for (Eigen::Index i = 0; i < nk; ++i) {
-        lo_k(i) = out.parameters[static_cast<std::size_t>(off[k] + i)].ci_low;
-        hi_k(i) = out.parameters[static_cast<std::size_t>(off[k] + i)].ci_high;
-      }
-      const bool image = process::engineering_interval_from_parameter(
-          out.model[k], ev, out.unit, lo_k, hi_k, ee.ci_low, ee.ci_high);
+      const bool image = image_interval(out, off, k, ev, ee.ci_low, ee.ci_high);
       if (!image && ev.value > 0) {
         ee.ci_low = ev.value * std::exp(-z * ee.se / ev.value);
         ee.ci_high = ev.value * std::exp(z * ee.se / ev.value);
@@ -493,9 +497,7 @@ void infer(const InferenceInput& in, Fit& out) {
       pe.ci_high = percentile(col, 1 - a2);
       continue;
     }
-    const auto ci = basic_interval(
-        pe.value, col, a2, [d](double v) { return to_u(v, d); },
-        [d](double u) { return from_u(u, d); });
+    const auto ci = basic_interval(pe.value, col, a2, d);
     pe.ci_low = ci.first;
     pe.ci_high = ci.second;
   }
@@ -522,7 +524,9 @@ void infer(const InferenceInput& in, Fit& out) {
   for (std::size_t e = 0; e < eng.size(); ++e) {
     auto& ee = out.engineering[e];
     const auto& v = eng[e];
-    if (v.size() < 2) continue;
+    const std::size_t k = ee.component;
+    // The drift's quantities keep their asymptotic SE and interval, as the drift does (above).
+    if (v.size() < 2 || user[k].code() == "DR") continue;
     double mean = 0, ss = 0;
     for (double x : v) mean += x;
     mean /= static_cast<double>(v.size());
@@ -532,17 +536,8 @@ void infer(const InferenceInput& in, Fit& out) {
     // interval, as with asymptotic intervals, so it stays in its domain (φ < 1). Otherwise, as the
     // parameters: basic bootstrap, on the log scale for a positive quantity. A quantity of a
     // component at a bound keeps the percentile interval.
-    const std::size_t k = ee.component;
-    if (e < ev_hat.size()) {
-      Eigen::VectorXd lo_k(off[k + 1] - off[k]), hi_k(lo_k.size());
-      for (Eigen::Index i = 0; i < lo_k.size(); ++i) {
-        lo_k(i) = out.parameters[static_cast<std::size_t>(off[k] + i)].ci_low;
-        hi_k(i) = out.parameters[static_cast<std::size_t>(off[k] + i)].ci_high;
-      }
-      if (process::engineering_interval_from_parameter(out.model[k], ev_hat[e], out.unit, lo_k,
-                                                       hi_k, ee.ci_low, ee.ci_high))
-        continue;
-    }
+    if (e < ev_hat.size() && image_interval(out, off, k, ev_hat[e], ee.ci_low, ee.ci_high))
+      continue;
     const bool positive =
         ee.value > 0 && std::all_of(v.begin(), v.end(), [](double x) { return x > 0; });
     bool bounded_component = false;
@@ -553,10 +548,8 @@ void infer(const InferenceInput& in, Fit& out) {
       ee.ci_high = percentile(v, 1 - a2);
       continue;
     }
-    const auto d = positive ? process::Domain::positive : process::Domain::real;
-    const auto ci = basic_interval(
-        ee.value, v, a2, [d](double x) { return to_u(x, d); },
-        [d](double u) { return from_u(u, d); });
+    const auto ci = basic_interval(ee.value, v, a2,
+                                   positive ? process::Domain::positive : process::Domain::real);
     ee.ci_low = ci.first;
     ee.ci_high = ci.second;
   }

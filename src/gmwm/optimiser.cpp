@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -115,14 +116,8 @@ std::vector<Eigen::Index> collapsed_drifts(const process::Model& model,
   std::vector<Eigen::Index> out;
   for (std::size_t k = 0; k < model.size(); ++k) {
     if (model[k].code() != "DR" || model[k].size() != 1 || !model[k].has_values()) continue;
-    const double w = model[k].values()(0);
-    auto unit = model[k].clone();  // ν_DR(τ; ω = 1): ω² itself may underflow
-    unit->set_values(Eigen::VectorXd::Constant(1, 1.0));
-    bool negligible = true;
-    for (std::size_t j = 0; j < taus.size() && negligible; ++j)
-      negligible =
-          w * w * unit->wavelet_variance(taus[j]) < 1e-6 * nu_hat(static_cast<Eigen::Index>(j));
-    if (negligible) out.push_back(static_cast<Eigen::Index>(model.parameter_offset(k)));
+    if (drift_share(model[k], taus, nu_hat) < 1e-6)
+      out.push_back(static_cast<Eigen::Index>(model.parameter_offset(k)));
   }
   return out;
 }
@@ -133,6 +128,22 @@ OptimiseResult solve(process::Model& model, std::span<const double> taus,
                      const std::vector<Eigen::Index>& held);
 
 }  // namespace
+
+double drift_share(const process::Process& drift, std::span<const double> taus,
+                   const Eigen::VectorXd& nu_hat, double* w_max) {
+  const double w = drift.values()(0);
+  auto unit = drift.clone();
+  unit->set_values(Eigen::VectorXd::Constant(1, 1.0));
+  double share = 0, wm = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < taus.size(); ++j) {
+    const double nu1 = unit->wavelet_variance(taus[j]);
+    const double nu = nu_hat(static_cast<Eigen::Index>(j));
+    share = std::max(share, w * w * nu1 / nu);
+    if (nu1 > 0) wm = std::min(wm, std::sqrt(nu / nu1));
+  }
+  if (w_max) *w_max = wm;
+  return share;
+}
 
 Eigen::MatrixXd residual_matrix(const Eigen::MatrixXd& omega) {
   Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (omega + omega.transpose()));

@@ -23,6 +23,12 @@ OptimiseResult optimise(process::Model& model, std::span<const double> taus,
                         const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R,
                         int max_iterations);
 
+// Largest share ω²·ν_DR(τ_j; 1) / ν̂_j of the WV that a drift component takes over the levels, and
+// (w_max) the largest |ω| for which it stays ≤ ν̂ at every level. ν_DR(τ; 1) is evaluated at ω = 1,
+// so the share of a collapsed drift is exact even where ω² underflows.
+double drift_share(const process::Process& drift, std::span<const double> taus,
+                   const Eigen::VectorXd& nu_hat, double* w_max = nullptr);
+
 // R with RᵀR = Ω (upper Cholesky factor).
 Eigen::MatrixXd residual_matrix(const Eigen::MatrixXd& omega);
 

@@ -265,6 +265,32 @@ TEST(GmwmFit, BootstrapIsIdenticalForAnyThreadCount) {
   EXPECT_TRUE(c.omega.allFinite());
 }
 
+// With bootstrap intervals the drift keeps its asymptotic SE and interval, and so do its
+// engineering quantities (docs/gmwm.md: the bootstrap is not consistent near ω = 0); the other
+// parameters get bootstrap values.
+TEST(GmwmFit, DriftKeepsAsymptoticIntervalUnderBootstrap) {
+  const auto x = simulate("DR(omega=5e-4)+WN(sigma2=1)+AR1(phi=0.6,sigma2=0.1)", 1 << 14, 81);
+  Options opt;
+  opt.weights = latent::gmwm::Weights::optimal;
+  const auto a = latent::gmwm::fit(x, Model::parse("DR+WN+AR1"), opt, 1.0);
+  opt.ci = latent::gmwm::Intervals::bootstrap;
+  opt.bootstrap_replicates = 19;
+  opt.seed = 5;
+  const auto b = latent::gmwm::fit(x, Model::parse("DR+WN+AR1"), opt, 1.0);
+  ASSERT_EQ(a.parameters[0].name, "DR.omega");
+  EXPECT_EQ(a.parameters[0].se, b.parameters[0].se);
+  EXPECT_EQ(a.parameters[0].ci_low, b.parameters[0].ci_low);
+  EXPECT_EQ(a.parameters[0].ci_high, b.parameters[0].ci_high);
+  EXPECT_NE(a.parameters[1].ci_low, b.parameters[1].ci_low);  // WN: bootstrap interval
+  ASSERT_EQ(a.engineering.size(), b.engineering.size());
+  for (std::size_t e = 0; e < a.engineering.size(); ++e) {
+    if (a.engineering[e].component != 0) continue;
+    EXPECT_EQ(a.engineering[e].se, b.engineering[e].se) << a.engineering[e].name;
+    EXPECT_EQ(a.engineering[e].ci_low, b.engineering[e].ci_low) << a.engineering[e].name;
+    EXPECT_EQ(a.engineering[e].ci_high, b.engineering[e].ci_high) << a.engineering[e].name;
+  }
+}
+
 TEST(GmwmFit, RobustResistsOutliers) {
   const std::string truth = "WN(sigma2=1)+AR1(phi=0.99,sigma2=0.01)";
   auto x = simulate(truth, 1 << 15, 71);
