@@ -25,7 +25,10 @@ for target in build/fuzz/fuzz/*_fuzz; do
   name=$(basename "$target")
   if [ -d "fuzz/corpus/${name%_fuzz}" ]; then cp -r "fuzz/corpus/${name%_fuzz}/." "$corpus/"; fi
   echo "fuzzing $name"
-  "$target" -max_total_time="$FUZZ_SECONDS" -print_final_stats=0 "$corpus" 2>&1 | tail -n 2
+  # -close_fd_mask=3: the targets' own stdout/stderr (e.g. the CLI's error lines) are muted; libFuzzer
+  # and the sanitizers still report on their duplicate of stderr.
+  "$target" -max_total_time="$FUZZ_SECONDS" -close_fd_mask=3 -print_final_stats=0 "$corpus" 2>&1 |
+    tail -n 2
   rm -rf "$corpus"
 done
 

@@ -55,6 +55,7 @@ variance::TauGrid parse_grid(const std::string& s) {
       g.per_decade = n;
       return g;
     }
+    throw UsageError("--taus " + s + ": N-per-decade takes 1 ≤ N ≤ 1000");
   }
   throw UsageError("--taus " + s +
                    ": expected octave, decade, all or N-per-decade (e.g. 10-per-decade)");
@@ -77,18 +78,13 @@ const char* type_label(variance::AllanType t) {
 }
 
 void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
-  if (!(a.confidence > 0.0 && a.confidence < 1.0))
-    throw UsageError("--confidence " + num(a.confidence) + ": expected a value in (0, 1)");
   variance::AllanOptions opt;
   opt.type = parse_type(a.type);
   opt.taus = parse_grid(a.taus);
   opt.confidence = a.confidence;
   opt.intervals = !a.no_ci;
-  if (a.noise_alpha != 99) {
-    if (a.noise_alpha < -2 || a.noise_alpha > 2)
-      throw UsageError("--noise-alpha " + std::to_string(a.noise_alpha) + ": expected -2..2");
-    opt.noise_alpha = a.noise_alpha;
-  }
+  if (a.noise_alpha != 99) opt.noise_alpha = a.noise_alpha;
+  if (!begin_run(out, {}, {in.path})) return;
   const io::SeriesFile f = load_input(in);
   std::vector<variance::AllanResult> results;
   for (const auto& s : f.series) {
@@ -97,6 +93,12 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
     } else {
       results.push_back(variance::allan_variance(s.samples, s.rate_hz, opt));
     }
+    // No cluster size fits the series: an empty table with exit 0 would read as success.
+    if (results.back().m.empty())
+      throw InvalidArgument(
+          fmt::format("{}: column '{}' has {} sample(s): too short for one {} cluster{}", in.path,
+                      s.name, s.size(), type_label(opt.type),
+                      results.back().message.empty() ? "" : " (" + results.back().message + ")"));
   }
   nlohmann::json j;
   j["file"] = in.path;
@@ -171,7 +173,14 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
       if (c + 1 < results.size()) fmt::print("\n");
     }
   };
-  emit(out, j, csv, table);
+  // A NaN/Inf along the way is a failed estimation (exit 3, no file), never a table with exit 0.
+  std::string failure;
+  for (std::size_t c = 0; c < results.size() && failure.empty(); ++c) {
+    if (results[c].status == Status::numerical_failure)
+      failure = "column '" + f.series[c].name + "': " + results[c].message;
+  }
+  emit(out, j, csv, table, /*write_files=*/failure.empty());
+  if (!failure.empty()) throw EstimationFailed(failure + " (no output file written)");
 }
 
 }  // namespace
@@ -188,10 +197,12 @@ void register_allan_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--taus", a->taus, "Cluster sizes: octave | decade | all | N-per-decade")
       ->capture_default_str();
-  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals")
+  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals, in (0, 1)")
+      ->check(number_in(0, 1, true, true))
       ->capture_default_str();
   cmd->add_option("--noise-alpha", a->noise_alpha,
-                  "Power-law noise exponent α (-2..2) for the EDF; default: identified per τ");
+                  "Power-law noise exponent α (-2..2) for the EDF; default: identified per τ")
+      ->check(integer_in(-2, 2));
   cmd->add_flag("--no-ci", a->no_ci, "Do not compute intervals");
   cmd->add_option("--data", a->data, "rate (IMU rates, fractional frequency) | phase (seconds)")
       ->check(CLI::IsMember({"rate", "phase"}))

@@ -1,5 +1,10 @@
 #include "cli_common.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -10,13 +15,107 @@
 #include "latent/io/atomic_file.hpp"
 
 namespace latent::cli {
+namespace {
+
+bool g_validate_only = false;
+
+// A flag's text as a double: from_chars accepts exactly a number (no blanks, no suffix); "nan"
+// and "inf" parse and are judged by the caller.
+bool parse_double(const std::string& s, double& v) {
+  const char* b = s.data();
+  const char* e = b + s.size();
+  if (b != e && *b == '+') ++b;
+  const auto r = std::from_chars(b, e, v);
+  if (r.ptr != e) return false;
+  if (r.ec == std::errc::result_out_of_range) v = HUGE_VAL;  // beyond double: judged as infinite
+  return r.ec == std::errc() || r.ec == std::errc::result_out_of_range;
+}
+
+std::string shown(const std::string& s) {
+  constexpr std::size_t max = 60;
+  return "'" + (s.size() > max ? s.substr(0, max) + "…" : s) + "'";
+}
+
+}  // namespace
+
+bool validate_only() { return g_validate_only; }
+void set_validate_only(bool on) { g_validate_only = on; }
+
+CLI::Validator positive_finite(const std::string& unit) {
+  return CLI::Validator(
+      [unit](std::string& s) -> std::string {
+        double v = 0;
+        if (!parse_double(s, v)) return shown(s) + " is not a number";
+        if (!std::isfinite(v) || !(v > 0))
+          return s + ": expected a finite number > 0" + (unit.empty() ? "" : " [" + unit + "]");
+        return {};
+      },
+      "NUMBER > 0");
+}
+
+CLI::Validator number_in(double lo, double hi, bool open_lo, bool open_hi) {
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        double v = 0;
+        if (!parse_double(s, v)) return shown(s) + " is not a number";
+        const bool ok =
+            std::isfinite(v) && (open_lo ? v > lo : v >= lo) && (open_hi ? v < hi : v <= hi);
+        if (!ok)
+          return fmt::format("{}: expected a number in {}{}, {}{}", s, open_lo ? "(" : "[", lo, hi,
+                             open_hi ? ")" : "]");
+        return {};
+      },
+      fmt::format("NUMBER in {}{}, {}{}", open_lo ? "(" : "[", lo, hi, open_hi ? ")" : "]"));
+}
+
+CLI::Validator integer_in(std::int64_t lo, std::int64_t hi) {
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        std::int64_t v = 0;
+        const char* b = s.data();
+        const char* e = b + s.size();
+        if (b != e && *b == '+') ++b;
+        const auto r = std::from_chars(b, e, v);
+        if (r.ptr != e || r.ec == std::errc::invalid_argument || b == e)
+          return shown(s) + " is not an integer";
+        if (r.ec == std::errc::result_out_of_range || v < lo || v > hi)
+          return fmt::format("{}: expected an integer in [{}, {}]", s, lo, hi);
+        return {};
+      },
+      fmt::format("INT in [{}, {}]", lo, hi));
+}
+
+CLI::Validator uint64_text() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        std::uint64_t v = 0;
+        const char* b = s.data();
+        const char* e = b + s.size();
+        const auto r = std::from_chars(b, e, v);
+        if (b == e || r.ptr != e || r.ec == std::errc::invalid_argument)
+          return shown(s) + ": expected an integer in [0, 18446744073709551615]";
+        if (r.ec == std::errc::result_out_of_range)
+          return s + ": expected an integer in [0, 18446744073709551615] (2^64 − 1)";
+        return {};
+      },
+      "UINT64");
+}
+
+CLI::Validator file_name() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s.empty()) return "empty file name: expected a file name (or - for standard output)";
+        return {};
+      },
+      "FILE");
+}
 
 void add_input_args(CLI::App& cmd, InputArgs& a) {
   cmd.add_option("input", a.path, "Recording: CSV/TSV (.gz), NumPy .npy, or raw .f32/.f64 binary")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(file_name());
   cmd.add_option("--rate", a.rate_hz, "Sampling rate [Hz] (default: inferred from --time-column)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite("Hz"));
   cmd.add_option("--columns,--column", a.columns,
                  "Columns by name or 0-based index, comma separated (default: all)");
   cmd.add_option("--time-column", a.time_column, "Time column (name or index), in seconds");
@@ -26,8 +125,8 @@ void add_input_args(CLI::App& cmd, InputArgs& a) {
   cmd.add_option("--raw-dtype", a.raw_dtype, "Raw binary sample type")
       ->check(CLI::IsMember({"f32", "f64"}))
       ->capture_default_str();
-  cmd.add_option("--raw-columns", a.raw_columns, "Values per row of a raw binary file")
-      ->check(CLI::PositiveNumber)
+  cmd.add_option("--raw-columns", a.raw_columns, "Values per row of a raw binary file (1–65536)")
+      ->check(integer_in(1, 65536))
       ->capture_default_str();
   cmd.add_option("--unit", a.unit,
                  "Unit of the samples, e.g. deg/s, rad/s, m/s^2 (default: header)");
@@ -63,7 +162,18 @@ io::SeriesReadOptions to_read_options(const InputArgs& a) {
   return o;
 }
 
+void require_input_file(const std::string& path, const std::string& what) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw IoError(fmt::format("{} '{}': {}", what, path, std::strerror(errno)));
+  if (S_ISDIR(st.st_mode))
+    throw IoError(fmt::format("{} '{}': is a directory, expected a file", what, path));
+  if (::access(path.c_str(), R_OK) != 0)
+    throw IoError(fmt::format("{} '{}': {}", what, path, std::strerror(errno)));
+}
+
 io::SeriesFile load_input(const InputArgs& a, bool require_finite) {
+  require_input_file(a.path, "input");
   io::SeriesReadOptions o = to_read_options(a);
   o.csv.require_finite = require_finite;
   io::SeriesFile f = io::load_series(a.path, o);
@@ -75,24 +185,88 @@ io::SeriesFile load_input(const InputArgs& a, bool require_finite) {
 void add_output_args(CLI::App& cmd, OutputArgs& o, const std::string& what) {
   cmd.add_flag("--json", o.json, "Print " + what + " as JSON instead of a table");
   cmd.add_flag("--csv", o.csv, "Print " + what + " as CSV (with a header) instead of a table");
-  cmd.add_option("-o,--output", o.output, "Write " + what + " to FILE (.json or .csv), atomically");
+  cmd.add_option("-o,--output", o.output,
+                 "Write " + what + " to FILE (.json or .csv), atomically; - for standard output")
+      ->check(file_name());
   cmd.add_flag("-q,--quiet", o.quiet, "No table on the terminal");
 }
 
-void emit(const OutputArgs& o, const nlohmann::json& json, const std::function<std::string()>& csv,
-          const std::function<void()>& table) {
+void check_output_args(const OutputArgs& o) {
   if (o.json && o.csv) throw UsageError("--json and --csv exclude each other");
-  if (!o.output.empty()) {
+  if (!o.output.empty() && o.output != "-") {
     const std::string ext = std::filesystem::path(o.output).extension().string();
-    if (ext == ".json") {
-      io::write_atomically(o.output, json.dump(2) + "\n");
-    } else if (ext == ".csv") {
-      io::write_atomically(o.output, csv());
-    } else {
+    if (ext != ".json" && ext != ".csv")
       throw UsageError("-o " + o.output + ": expected a file name ending in .json or .csv");
-    }
   }
-  if (o.json) {
+  if (o.output == "-" && o.json)
+    throw UsageError("-o - and --json both print JSON on standard output: give one of them");
+}
+
+std::vector<std::string> model_arg_files(const std::string& arg) {
+  if (!arg.empty() && arg[0] == '@') return {arg.substr(1)};
+  return {};
+}
+
+void check_output_paths(const std::vector<std::pair<std::string, std::string>>& outputs,
+                        const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  int to_stdout = 0;
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [flag, path] = outputs[i];
+    if (path.empty()) continue;
+    if (path == "-") {
+      if (++to_stdout > 1)
+        throw UsageError(flag + " -: another output already goes to standard output");
+      continue;
+    }
+    for (const auto& in : inputs) {
+      if (io::same_file(path, in))
+        throw InvalidArgument(fmt::format(
+            "{} '{}' is the input file '{}'; refusing to overwrite an input (choose another name)",
+            flag, path, in));
+    }
+    for (std::size_t k = 0; k < i; ++k) {
+      const auto& [flag2, path2] = outputs[k];
+      if (path2.empty() || path2 == "-") continue;
+      std::error_code e1, e2;
+      const bool same = io::same_file(path, path2) ||
+                        fs::weakly_canonical(path, e1) == fs::weakly_canonical(path2, e2);
+      if (same)
+        throw UsageError(
+            fmt::format("{} '{}' and {} '{}' are the same file", flag2, path2, flag, path));
+    }
+    const fs::path parent = fs::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec))
+      throw IoError(
+          fmt::format("{} '{}': the directory '{}' does not exist", flag, path, parent.string()));
+    if (fs::is_directory(path, ec))
+      throw IoError(fmt::format("{} '{}': is a directory, expected a file name", flag, path));
+  }
+}
+
+bool begin_run(const OutputArgs& o, std::vector<std::pair<std::string, std::string>> outputs,
+               const std::vector<std::string>& inputs) {
+  check_output_args(o);
+  if (validate_only()) return false;
+  outputs.insert(outputs.begin(), {"-o", o.output});
+  check_output_paths(outputs, inputs);
+  return true;
+}
+
+void write_output(const std::string& path, const std::string& content) {
+  io::write_atomically(path, content);  // "-" is standard output (io::AtomicFile)
+}
+
+void emit(const OutputArgs& o, const nlohmann::json& json, const std::function<std::string()>& csv,
+          const std::function<void()>& table, bool write_files) {
+  check_output_args(o);
+  const bool to_stdout = o.output == "-";
+  if (write_files && !o.output.empty() && !to_stdout) {
+    const std::string ext = std::filesystem::path(o.output).extension().string();
+    write_output(o.output, ext == ".json" ? json.dump(2) + "\n" : csv());
+  }
+  if (o.json || (to_stdout && !o.csv)) {
     fmt::print("{}\n", json.dump(2));
   } else if (o.csv) {
     fmt::print("{}", csv());
@@ -100,6 +274,7 @@ void emit(const OutputArgs& o, const nlohmann::json& json, const std::function<s
     table();
   }
   std::fflush(stdout);
+  if (std::ferror(stdout)) throw IoError("cannot write standard output");
 }
 
 std::string squared_unit(const std::string& unit) {

@@ -1,7 +1,10 @@
 #pragma once
-// Flags and helpers shared by the subcommands: reading the input series, writing the outputs.
+// Flags and helpers shared by the subcommands: reading the input series, writing the outputs, the
+// validators every verb uses for the same kind of flag (README "Exit codes and output files").
+#include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +14,19 @@
 #include "latent/io/series_reader.hpp"
 
 namespace latent::cli {
+
+// Validate-only mode (the command-line fuzzer): every verb checks its flags and returns before it
+// touches a file or runs an estimator.
+bool validate_only();
+void set_validate_only(bool on);
+
+// Validators with messages that say what was expected ("not a number", the range, the unit).
+// They run on the flag's text, before CLI11 converts it.
+CLI::Validator positive_finite(const std::string& unit);  // a finite number > 0
+CLI::Validator number_in(double lo, double hi, bool open_lo, bool open_hi);
+CLI::Validator integer_in(std::int64_t lo, std::int64_t hi);
+CLI::Validator uint64_text();  // 0 … 2^64−1, digits only
+CLI::Validator file_name();    // non-empty; "-" is standard output
 
 struct InputArgs {
   std::string path;
@@ -28,6 +44,9 @@ struct InputArgs {
 // Adds the input file (positional) and the flags above to `cmd`.
 void add_input_args(CLI::App& cmd, InputArgs& a);
 io::SeriesReadOptions to_read_options(const InputArgs& a);
+// An input file named on the command line must exist and be readable, and not be a directory:
+// IoError (exit 2) naming `what` and the path otherwise.
+void require_input_file(const std::string& path, const std::string& what);
 // Reads the selected columns; prints the reader's warnings (jitter, gaps) to stderr. Estimators
 // need finite samples: with require_finite (the default) a NaN/Inf is an error naming file, line,
 // column and value (docs/data.md: gaps are never filled silently).
@@ -36,15 +55,35 @@ io::SeriesFile load_input(const InputArgs& a, bool require_finite = true);
 struct OutputArgs {
   bool json = false;   // --json: JSON on stdout instead of the table
   bool csv = false;    // --csv: CSV on stdout instead of the table
-  std::string output;  // -o FILE: .json or .csv, written atomically
+  std::string output;  // -o FILE: .json or .csv, written atomically; "-" = stdout
   bool quiet = false;  // -q: no table on the terminal
 };
 void add_output_args(CLI::App& cmd, OutputArgs& o, const std::string& what);
+// Flag-level checks of the output flags (exit 1): --json with --csv, -o's extension.
+void check_output_args(const OutputArgs& o);
+
+// Every file a verb writes is checked against every file it reads before anything is read or
+// computed: an output that is the same file as an input (also through a link) or as another
+// output is refused (InvalidArgument, exit 2), and so is an output in a directory that does not
+// exist. `outputs` pairs a flag with its path; empty paths and "-" are skipped.
+void check_output_paths(const std::vector<std::pair<std::string, std::string>>& outputs,
+                        const std::vector<std::string>& inputs);
+// The start of every verb after its own flag checks: checks the output flags (exit 1), returns
+// false in validate-only mode, else checks `outputs` (-o and the verb's other output flags)
+// against each other and against `inputs` (check_output_paths). A verb returns when it is false.
+bool begin_run(const OutputArgs& o, std::vector<std::pair<std::string, std::string>> outputs,
+               const std::vector<std::string>& inputs);
+// The input files of a model argument: FILE for "@FILE", nothing for a model text.
+std::vector<std::string> model_arg_files(const std::string& arg);
 
 // Writes the result in the forms asked: table on the terminal (default), --json / --csv on stdout,
-// -o FILE by its extension (.json, .csv), atomically. The csv callback returns the whole CSV text.
+// -o FILE by its extension (.json, .csv), atomically; "-o -" prints JSON (CSV with --csv) on
+// stdout instead of the table. The csv callback returns the whole CSV text. With write_files
+// false (a failed estimation) only the terminal forms are printed: no file is written.
 void emit(const OutputArgs& o, const nlohmann::json& json, const std::function<std::string()>& csv,
-          const std::function<void()>& table);
+          const std::function<void()>& table, bool write_files = true);
+// Writes `content` to `path` atomically, or to stdout for "-".
+void write_output(const std::string& path, const std::string& content);
 
 // "(rad/s)²" from "rad/s", "unit²" when unknown.
 std::string squared_unit(const std::string& unit);

@@ -91,16 +91,21 @@ gmwm::Options gmwm_options(const FitArgs& a) {
 }
 
 void check_args(const FitArgs& a) {
-  if (!(a.confidence > 0.0 && a.confidence < 1.0))
-    throw UsageError("--confidence " + num(a.confidence) + ": expected a value in (0, 1)");
   if (a.method != "gmwm") {
     if (a.robust) throw UsageError("--robust applies to --method gmwm only");
     if (a.weights != "diagonal" || a.ci != "asymptotic" || !a.levels.empty())
       throw UsageError("--weights, --ci and --levels apply to --method gmwm only");
   }
-  if (a.bootstrap_replicates < 10)
-    throw UsageError("--bootstrap-replicates " + std::to_string(a.bootstrap_replicates) +
-                     ": expected at least 10");
+  (void)gmwm_options(a);  // --levels
+}
+
+// The components' codes in canonical order ("GM,RW,WN"): the structure of a model, whatever the
+// order it was written in.
+std::string structure(const process::Model& m) {
+  const process::Model c = m.canonical_order();
+  std::string s;
+  for (std::size_t k = 0; k < c.size(); ++k) s += (k ? "+" : "") + std::string(c[k].code());
+  return s;
 }
 
 ColumnFit fit_column(const Series& s, const FitArgs& a) {
@@ -110,6 +115,12 @@ ColumnFit fit_column(const Series& s, const FitArgs& a) {
     process::Model start = parse_model_arg(a.start, s.name);
     if (start.to_string().empty() || !start.has_values())
       throw InvalidArgument("--start '" + start.to_string() + "': every parameter needs a value");
+    // The start gives values for the model's parameters: a different structure would silently
+    // fit another model.
+    if (structure(start) != structure(model))
+      throw InvalidArgument("--start '" + start.to_string() + "' has the components " +
+                            structure(start) + ", but --model '" + model.to_string() + "' has " +
+                            structure(model) + "; expected a start for the same components");
     model = std::move(start);
   }
   if (a.method == "gmwm") {
@@ -143,8 +154,8 @@ double si_factor(const std::string& unit, bool gyro, const std::string& column) 
                         (gyro ? "rad/s, deg/s or deg/h" : "m/s^2, g or mg"));
 }
 
-void write_kalibr(const FitArgs& a, const std::vector<Series>& cols,
-                  const std::vector<ColumnFit>& fits) {
+std::string kalibr_text(const FitArgs& a, const std::vector<Series>& cols,
+                        const std::vector<ColumnFit>& fits) {
   io::KalibrImu imu;
   imu.rostopic = a.rostopic;
   int gyros = 0, accels = 0;
@@ -181,13 +192,18 @@ void write_kalibr(const FitArgs& a, const std::vector<Series>& cols,
         "--kalibr: needs gyroscope and accelerometer columns (names starting with 'gyro' and "
         "'acc'); found {} gyro and {} accel column(s)",
         gyros, accels));
-  io::write_kalibr_imu_yaml(a.kalibr, imu);
+  return io::kalibr_imu_yaml(imu);
 }
 
 void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
   check_args(a);
+  std::vector<std::string> inputs = {in.path};
+  for (const auto* arg : {&a.model, &a.start})
+    for (const auto& file : model_arg_files(*arg)) inputs.push_back(file);
+  if (!begin_run(out, {{"--model-out", a.model_out}, {"--kalibr", a.kalibr}}, inputs)) return;
   // Parse the model once up front so that a bad model text fails before any reading.
   if (a.model.empty() || a.model[0] != '@') (void)parse_model_text(a.model);
+  if (!a.start.empty() && a.start[0] != '@') (void)parse_model_text(a.start);
   const io::SeriesFile f = load_input(in);
   const auto& cols = f.series;
   std::vector<ColumnFit> fits(cols.size());
@@ -223,14 +239,21 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
                    {"imu_constraints", a.imu_constraints}};
   for (const auto& fc : fits) j["columns"].push_back(fc.json);
 
-  // Every output is checked before any is written, and each is written atomically.
-  if (!a.model_out.empty()) {
-    std::string text = "# fitted by latent fit --method " + a.method + " on " + in.path + "\n";
-    for (std::size_t c = 0; c < fits.size(); ++c)
-      text += (fits.size() > 1 ? cols[c].name + ": " : "") + fits[c].model_text + "\n";
-    io::write_atomically(a.model_out, text);
+  // One rule for every method: a failed fit writes no file (exit 3); the terminal still shows it.
+  std::string failure;
+  for (const auto& fc : fits) {
+    if (fc.failed() && failure.empty()) failure = "column '" + fc.column + "': " + fc.status_text();
   }
-  if (!a.kalibr.empty()) write_kalibr(a, cols, fits);
+  // Every output is built (and so checked) before any is written; each is written atomically.
+  std::string model_text, kalibr_yaml;
+  if (failure.empty() && !a.model_out.empty()) {
+    model_text = "# fitted by latent fit --method " + a.method + " on " + in.path + "\n";
+    for (std::size_t c = 0; c < fits.size(); ++c)
+      model_text += (fits.size() > 1 ? cols[c].name + ": " : "") + fits[c].model_text + "\n";
+  }
+  if (failure.empty() && !a.kalibr.empty()) kalibr_yaml = kalibr_text(a, cols, fits);
+  if (!model_text.empty()) write_output(a.model_out, model_text);
+  if (!kalibr_yaml.empty()) write_output(a.kalibr, kalibr_yaml);
   auto csv = [&] { return fits_csv(fits); };
   auto table = [&] {
     for (std::size_t c = 0; c < fits.size(); ++c) {
@@ -238,10 +261,8 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
       if (c + 1 < fits.size()) fmt::print("\n");
     }
   };
-  emit(out, j, csv, table);
-  for (const auto& fc : fits) {
-    if (fc.failed()) throw EstimationFailed("column '" + fc.column + "': " + fc.status_text());
-  }
+  emit(out, j, csv, table, /*write_files=*/failure.empty());
+  if (!failure.empty()) throw EstimationFailed(failure + " (no output file written)");
 }
 
 }  // namespace
@@ -272,24 +293,30 @@ void register_fit_command(CLI::App& app) {
       ->check(CLI::IsMember({"asymptotic", "bootstrap", "none"}))
       ->capture_default_str();
   cmd->add_option("--bootstrap-replicates", a->bootstrap_replicates,
-                  "B for bootstrap weights/intervals")
+                  "B for bootstrap weights/intervals (10–100000)")
+      ->check(integer_in(10, 100000))
       ->capture_default_str();
   cmd->add_flag("--robust", a->robust, "Robust GMWM (biweight wavelet variance)");
   cmd->add_option("--eff", a->eff, "Gaussian efficiency of the robust WV")->capture_default_str();
   cmd->add_option("--levels", a->levels, "Fit WV levels B or A-B only (1-based)");
   cmd->add_option("--start", a->start, "Starting values: model text with values, or @FILE");
-  cmd->add_option("--seed", a->seed, "Seed of every random stream (bootstrap)")
+  cmd->add_option("--seed", a->seed, "Seed of every random stream (bootstrap), 0 … 2^64−1")
+      ->check(uint64_text())
       ->capture_default_str();
   cmd->add_flag("--imu-constraints", a->imu_constraints, "AR1/MA1 coefficients in (0, 1)");
-  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals")
+  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals, in (0, 1)")
+      ->check(number_in(0, 1, true, true))
       ->capture_default_str();
   cmd->add_option("--kalibr", a->kalibr,
-                  "Write a Kalibr imu.yaml (needs gyro*/acc* columns and WN+RW in the model)");
+                  "Write a Kalibr imu.yaml (needs gyro*/acc* columns and WN+RW in the model)")
+      ->check(file_name());
   cmd->add_option("--rostopic", a->rostopic, "rostopic written into the Kalibr imu.yaml")
       ->capture_default_str();
   cmd->add_option("--model-out", a->model_out,
-                  "Write the fitted model text (accepted by simulate --model @FILE)");
-  cmd->add_option("--threads", a->threads, "OpenMP threads for the bootstrap (0 = all)");
+                  "Write the fitted model text (accepted by simulate --model @FILE)")
+      ->check(file_name());
+  cmd->add_option("--threads", a->threads, "OpenMP threads for the bootstrap (0 = all, ≤ 1024)")
+      ->check(integer_in(0, 1024));
   add_output_args(*cmd, *out, "the fits");
   cmd->callback([in, a, out] { run(*in, *a, *out); });
 }

@@ -40,6 +40,7 @@ ColumnStats stats(const std::vector<double>& x) {
 }
 
 void run(InputArgs in, const OutputArgs& out) {
+  if (!begin_run(out, {}, {in.path})) return;
   const bool rate_known = in.rate_hz > 0 || !in.time_column.empty();
   if (!rate_known) in.rate_hz = 1.0;  // placeholder: reported as unknown
   const io::SeriesFile f = load_input(in, /*require_finite=*/false);

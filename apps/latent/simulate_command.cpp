@@ -1,6 +1,12 @@
 // latent simulate --model TEXT --n N --rate F --seed S -o FILE: exact simulation of latent models.
+#include <unistd.h>
+
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
 
 #include <fmt/core.h>
 
@@ -29,14 +35,70 @@ struct SimulateArgs {
   std::string units;
 };
 
+// Bytes of memory the system can still give us (MemAvailable), or the largest size_t if unknown.
+std::size_t available_memory_bytes() {
+  std::ifstream f("/proc/meminfo");
+  std::string key;
+  std::size_t kb = 0;
+  std::string unit;
+  while (f >> key >> kb >> unit) {
+    if (key == "MemAvailable:") return kb * 1024;
+  }
+  const long pages = ::sysconf(_SC_AVPHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGESIZE);
+  if (pages > 0 && page > 0)
+    return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page);
+  return std::numeric_limits<std::size_t>::max();
+}
+
+std::string bytes_text(double b) {
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  int k = 0;
+  while (b >= 1024 && k < 6) {
+    b /= 1024;
+    ++k;
+  }
+  return fmt::format("{:.3g} {}", b, units[k]);
+}
+
+// The run keeps every column (and component) in memory as doubles before writing: refuse a run
+// that cannot fit before allocating anything.
+void require_memory(std::int64_t n, std::size_t columns) {
+  const double need = static_cast<double>(n) * static_cast<double>(columns) * 8.0;
+  const double avail = static_cast<double>(available_memory_bytes());
+  if (need > avail)
+    throw InvalidArgument(fmt::format(
+        "--n {}: the run needs {} of memory ({} samples × {} column(s) × 8 bytes), {} available", n,
+        bytes_text(need), n, columns, bytes_text(avail)));
+}
+
+// A parameter set whose simulation overflows double precision is refused, naming the column, the
+// model and the first sample that is not finite (e.g. DR(omega=1e308) reaches +Inf at sample 2).
+void require_finite_simulation(const std::vector<double>& x, const std::string& column,
+                               const process::Model& m) {
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i]))
+      throw InvalidArgument(fmt::format(
+          "--model '{}': column '{}' overflows double precision at sample {} of {} ({}); "
+          "expected parameters whose simulated values stay finite",
+          m.to_string(), column, i, x.size(), x[i]));
+  }
+}
+
 void run(const SimulateArgs& a) {
   if (a.models.empty()) throw UsageError("--model is required");
-  if (a.n < 1) throw UsageError("--n " + std::to_string(a.n) + ": expected a length ≥ 1");
-  require_valid_rate(a.rate_hz, "--rate");
   const std::string ext = std::filesystem::path(a.output).extension().string();
-  if (ext != ".npy" && ext != ".csv")
-    throw UsageError("-o " + a.output + ": expected a file name ending in .npy or .csv");
+  if (a.output != "-" && ext != ".npy" && ext != ".csv")
+    throw UsageError("-o " + a.output + ": expected a file name ending in .npy or .csv, or -");
   const auto names = a.names.empty() ? std::vector<std::string>{} : split_list(a.names);
+  {
+    std::set<std::string> seen;
+    for (const auto& nm : names) {
+      if (nm.empty()) throw UsageError("--names '" + a.names + "': empty column name");
+      if (!seen.insert(nm).second)
+        throw UsageError("--names '" + a.names + "': column name '" + nm + "' given twice");
+    }
+  }
   const auto units = a.units.empty() ? std::vector<std::string>{} : split_list(a.units);
   if (!names.empty() && names.size() != a.models.size())
     throw UsageError(
@@ -45,6 +107,11 @@ void run(const SimulateArgs& a) {
     throw UsageError(
         fmt::format("--units has {} unit(s) for {} model(s)", units.size(), a.models.size()));
 
+  if (validate_only()) return;
+  std::vector<std::string> inputs;
+  for (const auto& arg : a.models)
+    for (const auto& f : model_arg_files(arg)) inputs.push_back(f);
+  check_output_paths({{"-o", a.output}}, inputs);
   // Each --model is one column; an @FILE with several (named) models gives one column each.
   std::vector<process::Model> models;
   std::vector<std::string> file_names;
@@ -67,6 +134,10 @@ void run(const SimulateArgs& a) {
     throw UsageError(
         fmt::format("--units has {} unit(s) for {} model(s)", units.size(), models.size()));
 
+  std::size_t total_columns = 0;
+  for (const auto& m : models) total_columns += a.components ? 1 + m.size() : 1;
+  require_memory(a.n, total_columns);
+
   io::Table table;
   std::vector<std::string> column_names;
   const auto t0 = std::chrono::steady_clock::now();
@@ -85,6 +156,7 @@ void run(const SimulateArgs& a) {
     std::vector<double> sum(n);
     std::vector<std::vector<double>> parts;
     models[c].simulate(column_seed, sum, a.components ? &parts : nullptr);
+    require_finite_simulation(sum, name, models[c]);
     table.add_column(name, std::move(sum), unit);
     column_names.push_back(name);
     if (a.components) {
@@ -94,7 +166,7 @@ void run(const SimulateArgs& a) {
     }
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (ext == ".npy") {
+  if (ext == ".npy" && a.output != "-") {
     io::write_npy(a.output, table);
   } else {
     io::write_csv(a.output, table);
@@ -120,13 +192,21 @@ void register_simulate_command(CLI::App& app) {
          "Model text with values, e.g. \"WN(1e-4)+RW(1e-9)+GM(beta=0.01,sigma2_gm=1e-6)\", "
          "or @FILE; repeat for several columns")
       ->required();
-  cmd->add_option("--n", a->n, "Number of samples")->required();
+  cmd->add_option("--n", a->n, "Number of samples (≥ 1; refused if it cannot fit in memory)")
+      ->required()
+      ->check(integer_in(1, std::numeric_limits<std::int64_t>::max()));
   cmd->add_option("--rate", a->rate_hz, "Sampling rate [Hz] (GM's β is in 1/s)")
+      ->check(positive_finite("Hz"))
       ->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Master seed (same seed → same series on any machine)")
+  cmd->add_option("--seed", a->seed,
+                  "Master seed, 0 … 2^64−1 (same seed → same series on any machine)")
+      ->check(uint64_text())
       ->capture_default_str();
-  cmd->add_option("-o,--output", a->output, "Output file: .npy (rows × columns) or .csv")
-      ->required();
+  cmd->add_option("-o,--output", a->output,
+                  "Output file: .npy (rows × columns) or .csv, atomically; - for CSV on standard "
+                  "output")
+      ->required()
+      ->check(file_name());
   cmd->add_flag("--components", a->components, "Also write each latent component beside the sum");
   cmd->add_option("--names", a->names, "Column names, comma separated (one per --model)");
   cmd->add_option("--units", a->units, "Units, comma separated (one per --model, or one for all)");

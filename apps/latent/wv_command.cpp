@@ -18,13 +18,12 @@ struct WvArgs {
 };
 
 void run(const InputArgs& in, const WvArgs& a, const OutputArgs& out) {
-  if (!(a.confidence > 0.0 && a.confidence < 1.0))
-    throw UsageError("--confidence " + num(a.confidence) + ": expected a value in (0, 1)");
   variance::WaveletVarianceOptions opt;
   opt.robust = a.robust;
   opt.efficiency = a.eff;
   opt.levels = a.levels;
   opt.alpha = 1.0 - a.confidence;
+  if (!begin_run(out, {}, {in.path})) return;
   const io::SeriesFile f = load_input(in);
   std::vector<variance::WaveletVariance> results;
   for (const auto& s : f.series) {
@@ -86,7 +85,14 @@ void run(const InputArgs& in, const WvArgs& a, const OutputArgs& out) {
       if (c + 1 < results.size()) fmt::print("\n");
     }
   };
-  emit(out, j, csv, table);
+  // A NaN/Inf along the way is a failed estimation (exit 3, no file), never a table with exit 0.
+  std::string failure;
+  for (std::size_t c = 0; c < results.size() && failure.empty(); ++c) {
+    if (results[c].status == Status::numerical_failure)
+      failure = "column '" + f.series[c].name + "': " + results[c].message;
+  }
+  emit(out, j, csv, table, /*write_files=*/failure.empty());
+  if (!failure.empty()) throw EstimationFailed(failure + " (no output file written)");
 }
 
 }  // namespace
@@ -103,8 +109,9 @@ void register_wv_command(CLI::App& app) {
   cmd->add_option("--eff", a->eff, "Gaussian efficiency of the robust estimator, in (0, 1)")
       ->capture_default_str();
   cmd->add_option("--levels", a->levels, "Number of levels J (default ⌊log₂N⌋ − 1)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals")
+      ->check(integer_in(1, 62));
+  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals, in (0, 1)")
+      ->check(number_in(0, 1, true, true))
       ->capture_default_str();
   add_output_args(*cmd, *out, "the wavelet variance");
   cmd->callback([in, a, out] { run(*in, *a, *out); });

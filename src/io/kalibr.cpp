@@ -37,7 +37,7 @@ void check_density(double v, const char* name) {
 
 }  // namespace
 
-void write_kalibr_imu_yaml(const std::filesystem::path& path, const KalibrImu& imu) {
+std::string kalibr_imu_yaml(const KalibrImu& imu) {
   check_density(imu.gyroscope_noise_density, "gyroscope_noise_density");
   check_density(imu.gyroscope_random_walk, "gyroscope_random_walk");
   check_density(imu.accelerometer_noise_density, "accelerometer_noise_density");
@@ -69,7 +69,11 @@ void write_kalibr_imu_yaml(const std::filesystem::path& path, const KalibrImu& i
   y += "rostopic: " + imu.rostopic + "  # the IMU ROS topic\n";
   y += "update_rate: " + shortest(imu.update_rate) +
        "  # [ Hz ] (for discretisation of the values above)\n";
-  write_atomically(path, y);
+  return y;
+}
+
+void write_kalibr_imu_yaml(const std::filesystem::path& path, const KalibrImu& imu) {
+  write_atomically(path, kalibr_imu_yaml(imu));
 }
 
 }  // namespace latent::io

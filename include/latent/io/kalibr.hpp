@@ -14,8 +14,12 @@ struct KalibrImu {
   std::string rostopic = "/imu0";            // ROS topic of the IMU messages
 };
 
-// Throws InvalidArgument unless every density is finite and ≥ 0, the rate finite and > 0 and the
-// topic non-empty without line breaks; IoError if the file cannot be written (atomic write).
+// The file's text. Throws InvalidArgument unless every density is finite and ≥ 0, the rate finite
+// and > 0 and the topic non-empty without line breaks.
+std::string kalibr_imu_yaml(const KalibrImu& imu);
+// Writes kalibr_imu_yaml(imu) atomically. Throws InvalidArgument unless every density is finite and
+// ≥ 0, the rate finite and > 0 and the topic non-empty without line breaks; IoError if the file
+// cannot be written (atomic write).
 void write_kalibr_imu_yaml(const std::filesystem::path& path, const KalibrImu& imu);
 
 }  // namespace latent::io

@@ -1,0 +1,368 @@
+// The command-line contract (README "Exit codes and output files"), table-driven over every verb:
+// each hostile input of issue 9 with the exit code it must give (1 usage, 2 bad input,
+// 3 estimation failed), a fragment of the one-line message it must print, and the guarantee that
+// no file in the working directory was created, changed or removed.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.hpp"
+#include "testing/temp_dir.hpp"
+
+extern char** environ;
+
+namespace latent::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_text(const fs::path& p, const std::string& s) {
+  std::ofstream f(p, std::ios::binary);
+  f << s;
+}
+
+// Name → content of every file under `dir` (recursively; links by their target's content).
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = fs::relative(e.path(), dir).string();
+    if (e.is_symlink()) {
+      m[name] = "link:" + fs::read_symlink(e.path()).string();
+    } else if (e.is_regular_file()) {
+      m[name] = read_file(e.path());
+    } else {
+      m[name] = e.is_directory() ? "dir" : "special";
+    }
+  }
+  return m;
+}
+
+// Files shared by every case, made once: the recordings and model files the rows use.
+class CliContract : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    data_ = new TempDir();
+    scratch_ = new TempDir();
+    const auto& d = *data_;
+    // w.csv: the issue's white-noise recording.
+    const auto r = run_cli("simulate --model 'WN(1e-4)' --n 20000 --seed 1 --names x -o '" +
+                               (d / "w.csv").string() + "'",
+                           scratch_->path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    fs::create_symlink(d / "w.csv", d / "link.csv");
+    fs::create_hard_link(d / "w.csv", d / "hard.csv");
+    std::string c = "x\n", s2 = "x\n1\n2\n", s3 = "x\n1\n2\n3\n";
+    for (int i = 0; i < 100; ++i) c += "1.5\n";
+    write_text(d / "const.csv", c);
+    write_text(d / "short2.csv", s2);
+    write_text(d / "short3.csv", s3);
+    write_text(d / "z.f64", std::string(16, '\0'));
+    write_text(d / "m.csv", "WN(1e-4)\n");
+    fs::create_directory(d / "adir");
+    write_text(d / "k.yaml", "model: \"RW(gamma2=0.5)+WN(sigma2=2)\"\nrate: 1\n");
+    write_text(d / "k_norate.yaml", "model: \"RW(gamma2=0.5)+WN(sigma2=2)\"\n");
+    write_text(d / "k_rate_neg.yaml", "model: \"WN(sigma2=2)\"\nrate: -5\n");
+    write_text(d / "k_rate_zero.yaml", "model: \"WN(sigma2=2)\"\nrate: 0\n");
+    write_text(d / "k_unknown.yaml",
+               "Phi: [[1]]\nQ: [[0.5]]\nH: [[1]]\nR: [[2]]\nP0: [[1]]\nQq: 1\n");
+    write_text(d / "k_dup.yaml",
+               "Phi: [[1]]\nQ: [[0.5]]\nQ: [[0.7]]\nH: [[1]]\nR: [[2]]\nP0: [[1]]\n");
+    write_text(d / "k_cont_nop0.yaml", "F: [[0]]\nQc: [[1]]\nH: [[1]]\nR: [[1]]\ndt: 1\n");
+    write_text(d / "k_dt_rate.yaml",
+               "F: [[0]]\nQc: [[1]]\nH: [[1]]\nR: [[1]]\nP0: [[1]]\ndt: 1\nrate: 2\n");
+    write_text(d / "k_two_forms.yaml", "model: \"WN(1)\"\nPhi: [[1]]\n");
+    write_text(d / "k_not_map.yaml", "- 1\n- 2\n");
+  }
+  static void TearDownTestSuite() {
+    delete data_;
+    delete scratch_;
+    data_ = scratch_ = nullptr;
+  }
+  static std::string path(const std::string& name) { return "'" + (*data_ / name).string() + "'"; }
+
+  // Substitutes {name} by the quoted path of a data file.
+  static std::string expand(std::string s) {
+    for (std::size_t b = s.find('{'); b != std::string::npos; b = s.find('{', b)) {
+      const std::size_t e = s.find('}', b);
+      const std::string q = path(s.substr(b + 1, e - b - 1));
+      s.replace(b, e - b + 1, q);
+      b += q.size();
+    }
+    return s;
+  }
+
+  struct Case {
+    std::string row;  // issue 9 row
+    std::string args;
+    int exit_code;
+    std::string message;
+  };
+
+  static void check(const Case& c) {
+    const auto before = snapshot(data_->path());
+    const std::string args = expand(c.args);
+    const auto t0 = std::chrono::steady_clock::now();
+    const CliResult r = run_cli(args, scratch_->path());
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (secs > 2) std::fprintf(stderr, "slow case (%.1f s): %s\n", secs, args.c_str());
+    SCOPED_TRACE("row " + c.row + ": latent " + args + "\nstderr: " + r.err);
+    EXPECT_EQ(r.exit_code, c.exit_code);
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << "expected message: " << c.message;
+    // One line, with the tool's prefix, and short enough to read.
+    EXPECT_TRUE(r.err.starts_with("latent: error: ") ||
+                r.err.starts_with("latent: estimation failed: "));
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1);
+    EXPECT_LT(r.err.size(), 1200u);
+    EXPECT_EQ(changed_names(before, snapshot(data_->path())), "")
+        << "files created, changed or removed";
+  }
+
+  // The names whose content differs between two snapshots (empty when none).
+  static std::string changed_names(const std::map<std::string, std::string>& a,
+                                   const std::map<std::string, std::string>& b) {
+    std::string out;
+    for (const auto& [k, v] : a) {
+      const auto it = b.find(k);
+      if (it == b.end())
+        out += k + " (removed) ";
+      else if (it->second != v)
+        out += k + " (changed) ";
+    }
+    for (const auto& [k, v] : b)
+      if (!a.contains(k)) out += k + " (created) ";
+    return out;
+  }
+
+  static TempDir* data_;
+  static TempDir* scratch_;
+};
+
+TempDir* CliContract::data_ = nullptr;
+TempDir* CliContract::scratch_ = nullptr;
+
+TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
+  const std::vector<Case> cases = {
+      // 1. An output that is an input.
+      {"1", "info {w.csv} --rate 1 -o {w.csv}", 2, "is the input file"},
+      {"1", "info {w.csv} --rate 1 -o {link.csv}", 2, "is the input file"},
+      {"1", "info {link.csv} --rate 1 -o {hard.csv}", 2, "is the input file"},
+      {"1", "fit {w.csv} --rate 1 --model WN --model-out {w.csv}", 2, "is the input file"},
+      {"1", "fit {w.csv} --rate 1 --model WN --kalibr {hard.csv}", 2, "is the input file"},
+      {"1", "fit {w.csv} --rate 1 --model @{m.csv} -o {m.csv}", 2, "is the input file"},
+      {"1", "simulate --model @{m.csv} --n 10 -o {m.csv}", 2, "is the input file"},
+      {"1", "kf --model {k.yaml} {w.csv} --rate 1 -o {w.csv}", 2, "is the input file"},
+      {"1", "allan {w.csv} --rate 1 -o {link.csv}", 2, "is the input file"},
+      {"1", "wv {w.csv} --rate 1 -o {hard.csv}", 2, "is the input file"},
+      {"1", "fit {w.csv} --rate 1 --model WN -o {new.json} --model-out {new.json}", 1,
+       "are the same file"},
+      // 4. A failed estimation writes no file.
+      {"5", "fit {w.csv} --rate 1 --model WN --start 'RW(gamma2=1e-8)' -o {new.json}", 2,
+       "expected a start for the same components"},
+      {"5", "fit {w.csv} --rate 1 --model WN+RW --start 'WN(1e-4)' -o {new.json}", 2,
+       "expected a start for the same components"},
+      // 8. kf: one source of truth for the rate.
+      {"8", "kf --model {k.yaml} {w.csv} --rate 1000 -o {new.csv}", 2, "conflicts with the rate"},
+      {"8", "kf --model {k_rate_neg.yaml} {w.csv} --rate 1 -o {new.csv}", 2,
+       "key 'rate' is -5, expected a finite number > 0"},
+      {"8", "kf --model {k_rate_zero.yaml} {w.csv} -o {new.csv}", 2,
+       "key 'rate' is 0, expected a finite number > 0"},
+      {"8", "kf --model {k_dt_rate.yaml} {w.csv} -o {new.csv}", 2, "disagree"},
+      {"8", "kf --model {k_norate.yaml} {w.csv} -o {new.csv}", 2, "rate"},
+      // 10. Simulations that overflow.
+      {"10", "simulate --model 'DR(omega=1e308)' --n 1000 -o {new.csv}", 2,
+       "overflows double precision at sample"},
+      {"10", "simulate --model 'WN(1e-4)+DR(omega=1e306)' --n 1000 --components -o {new.npy}", 2,
+       "overflows double precision"},
+      // 13. Size products.
+      {"13", "info {z.f64} --rate 1 --raw-columns 2305843009213693952", 1,
+       "expected an integer in [1, 65536]"},
+      {"13", "info {z.f64} --rate 1 --raw-columns 4611686018427387904", 1,
+       "expected an integer in [1, 65536]"},
+      {"13", "allan {z.f64} --rate 1 --raw-columns 18446744073709551615", 1,
+       "expected an integer in [1, 65536]"},
+      {"13", "info {z.f64} --rate 1 --raw-columns 18446744073709551616", 1,
+       "expected an integer in [1, 65536]"},
+      // 14. Memory a run cannot have.
+      {"14", "simulate --model 'WN(1)' --n 1000000000000 -o {new.npy}", 2, "of memory"},
+      {"14", "simulate --model 'WN(1)' --n 9223372036854775807 --components -o {new.npy}", 2,
+       "of memory"},
+      // 15. Exit codes.
+      {"15", "allan {short2.csv} --rate 1 -o {new.json}", 2, "too short"},
+      {"15", "allan {short3.csv} --rate 1 --type hadamard -o {new.json}", 2, "too short"},
+      {"15", "info {w.csv} --rate 1 -o ''", 1, "empty file name"},
+      {"15", "simulate --model 'WN(1)' --n 10 -o ''", 1, "empty file name"},
+      {"15", "fit {w.csv} --rate 1 --model WN --model-out ''", 1, "empty file name"},
+      {"15", "info {w.csv} --rate 1 -o {adir}/", 1, "expected a file name ending in .json or .csv"},
+      {"15", "info {w.csv} --rate 1 -o {nodir}/x.json", 2, "does not exist"},
+      // 16. Flags out of their range.
+      {"16", "simulate --model 'WN(1)' --n 10 --seed -1 -o {new.csv}", 1,
+       "expected an integer in [0, 18446744073709551615]"},
+      {"16", "simulate --model 'WN(1)' --n 10 --seed 18446744073709551616 -o {new.csv}", 1,
+       "2^64 − 1"},
+      {"16", "fit {w.csv} --rate 1 --model WN --seed -1", 1, "expected an integer in [0,"},
+      {"16", "simulate --model 'WN(1)' --model 'WN(2)' --n 10 --names a,a -o {new.csv}", 1,
+       "given twice"},
+      {"16", "fit {w.csv} --rate 1 --model WN --threads -3", 1, "expected an integer in [0, 1024]"},
+      {"16", "kf --model {k_unknown.yaml} {w.csv} --rate 1", 2, "unknown key 'Qq'"},
+      {"16", "kf --model {k_dup.yaml} {w.csv} --rate 1", 2, "key 'Q' is given twice"},
+      {"16", "kf --model {k_cont_nop0.yaml} {w.csv}", 2, "key 'P0' missing"},
+      {"16", "kf --model {k_two_forms.yaml} {w.csv} --rate 1", 2, "expected exactly one of"},
+      {"16", "kf --model {k_not_map.yaml} {w.csv} --rate 1", 2, "expected a YAML mapping"},
+      // 17. Messages that say what was expected.
+      {"17", "wv {w.csv} --rate abc", 1, "'abc' is not a number"},
+      {"17", "fit {w.csv} --rate 1 --model WN --confidence abc", 1, "'abc' is not a number"},
+      {"17", "allan {w.csv} --rate 1 --taus 1000000-per-decade", 1, "1 ≤ N ≤ 1000"},
+      {"17", "wv {w.csv} --rate 1 --levels 0", 1, "expected an integer in [1, 62]"},
+      {"17", "fit {w.csv} --rate 1 --model WN --bootstrap-replicates 5", 1,
+       "expected an integer in [10, 100000]"},
+  };
+  for (const auto& c : cases) check(c);
+}
+
+// Row 15: the same contract for every verb that reads a recording.
+TEST_F(CliContract, EveryVerbTreatsRateInputAndOutputAlike) {
+  const std::vector<std::string> verbs = {"info", "allan", "wv", "fit --model WN",
+                                          "kf --model {k_norate.yaml}"};
+  for (const auto& v : verbs) {
+    for (const char* rate : {"nan", "0", "-5", "inf", "-inf", "1e400"})
+      check({"15", v + " {w.csv} --rate " + rate, 1, "expected a finite number > 0 [Hz]"});
+    check({"15", v + " {w.csv} --rate abc", 1, "is not a number"});
+    check({"15", v + " {nosuch.csv} --rate 1", 2, "No such file or directory"});
+    check({"15", v + " {adir} --rate 1", 2, "is a directory"});
+    check({"15", v + " {w.csv} --rate 1 -o ''", 1, "empty file name"});
+    check({"1", v + " {w.csv} --rate 1 -o {w.csv}", 2, "is the input file"});
+    check({"15", v + " {w.csv} --rate 1 --json --csv", 1, "exclude each other"});
+    check({"15", v + " {w.csv} --rate 1 --no-such-flag", 1, "no-such-flag"});
+  }
+  check({"15", "simulate --model 'WN(1)' --n 10 --rate nan -o {new.csv}", 1,
+         "expected a finite number > 0 [Hz]"});
+  check({"15", "simulate --model 'WN(1)' --n 0 -o {new.csv}", 1, "expected an integer in [1,"});
+  check({"15", "kf --model {nosuch.yaml} {w.csv} --rate 1", 2, "No such file or directory"});
+  check({"15", "kf --model {adir} {w.csv} --rate 1", 2, "is a directory"});
+}
+
+// Row 2: a FIFO is written through (its reader gets the bytes) and is still a FIFO afterwards.
+TEST_F(CliContract, FifoOutputIsWrittenThroughNotReplaced) {
+  TempDir dir;
+  const fs::path fifo = dir / "p.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string got = (dir / "got.json").string();
+  const std::string cmd = "cat '" + fifo.string() + "' > '" + got + "' & '" + LATENT_CLI_PATH +
+                          "' info " + path("w.csv") + " --rate 1 -q -o '" + fifo.string() +
+                          "'; rc=$?; wait; exit $rc";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  struct stat st {};
+  ASSERT_EQ(::stat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode)) << "the FIFO was replaced by a regular file";
+  EXPECT_NE(read_file(got).find("\"rows\": 20000"), std::string::npos) << read_file(got);
+}
+
+// Row 2: a reader that goes away mid-write (EPIPE) is a write error (exit 2), not a success.
+TEST_F(CliContract, ClosedPipeIsAWriteError) {
+  TempDir dir;
+  const fs::path fifo = dir / "p.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string cmd = "head -c 10 '" + fifo.string() + "' > /dev/null & '" + LATENT_CLI_PATH +
+                          "' simulate --model 'WN(1)' --n 200000 -o '" + fifo.string() + "' 2>'" +
+                          (dir / "err.txt").string() + "'; rc=$?; wait; exit $rc";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(read_file(dir / "err.txt").find("Broken pipe"), std::string::npos)
+      << read_file(dir / "err.txt");
+}
+
+// Row 2, the full-disk stand-in: a file-size limit (RLIMIT_FSIZE, EFBIG) makes every write past
+// 4 KiB fail; the error names the cause and neither the output nor its temporary is left.
+TEST_F(CliContract, WriteFailureLeavesNoFile) {
+  TempDir dir;
+  const std::string cmd = "ulimit -f 4; '" + std::string(LATENT_CLI_PATH) +
+                          "' simulate --model 'WN(1)' --n 100000 -o '" + (dir / "s.csv").string() +
+                          "' 2>'" + (dir / "err.txt").string() + "'";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string err = read_file(dir / "err.txt");
+  EXPECT_NE(err.find("File too large"), std::string::npos) << err;
+  fs::remove(dir / "err.txt");
+  EXPECT_TRUE(fs::is_empty(dir.path()))
+      << "left behind: " << fs::begin(fs::directory_iterator(dir.path()))->path();
+}
+
+// Row 3: SIGINT or SIGTERM while the output is being written removes the temporary. The signal
+// is sent once the temporary exists (polled), so the test checks the interrupted-write path; a
+// run that finished before the signal could land is retried with a larger n.
+TEST_F(CliContract, InterruptDuringWriteLeavesNoTemporary) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    bool interrupted_mid_write = false;
+    for (long n = 2000000; n <= 32000000 && !interrupted_mid_write; n *= 2) {
+      TempDir dir;
+      const std::string out = (dir / "s.csv").string();
+      const std::string n_text = std::to_string(n);
+      std::vector<std::string> words = {LATENT_CLI_PATH,     "simulate", "--model",
+                                        "WN(1e-4)+RW(1e-8)", "--n",      n_text,
+                                        "--components",      "-o",       out};
+      std::vector<char*> argv;
+      for (auto& w : words) argv.push_back(w.data());
+      argv.push_back(nullptr);
+      posix_spawn_file_actions_t fa;
+      posix_spawn_file_actions_init(&fa);
+      posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+      pid_t pid = 0;
+      ASSERT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+      posix_spawn_file_actions_destroy(&fa);
+      bool saw_temp = false;
+      int status = 0;
+      for (int i = 0; i < 200000 && !saw_temp; ++i) {
+        for (const auto& e : fs::directory_iterator(dir.path()))
+          if (e.path().filename().string().find(".tmp-") != std::string::npos) saw_temp = true;
+        if (::waitpid(pid, &status, WNOHANG) == pid) break;
+        if (!saw_temp) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+      if (saw_temp) {
+        ::kill(pid, sig);
+        ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+      }
+      if (saw_temp && WIFSIGNALED(status)) {
+        interrupted_mid_write = true;
+        EXPECT_EQ(WTERMSIG(status), sig) << "the process must die of the signal it got";
+        EXPECT_TRUE(fs::is_empty(dir.path()))
+            << strsignal(sig) << " left " << fs::begin(fs::directory_iterator(dir.path()))->path();
+      }
+    }
+    EXPECT_TRUE(interrupted_mid_write) << strsignal(sig) << ": never caught a write in progress";
+  }
+}
+
+// -o - prints on standard output and writes no file.
+TEST_F(CliContract, DashIsStandardOutput) {
+  const auto before = snapshot(data_->path());
+  auto r = run_cli("info " + path("w.csv") + " --rate 1 -o -", scratch_->path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"rows\": 20000"), std::string::npos) << r.out;
+  r = run_cli("simulate --model 'WN(1)' --n 5 --names y -o -", scratch_->path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, 2), "y\n") << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 6);
+  EXPECT_EQ(changed_names(before, snapshot(data_->path())), "");
+}
+
+}  // namespace
+}  // namespace latent::testing
