@@ -16,15 +16,6 @@ option(LATENT_BUILD_EXAMPLES "Build the examples" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
-# ccache when installed (scripts/setup.sh installs it): paths are made relative to the source tree and
-# the build directory is not hashed, so a fresh clone elsewhere on the same machine (CI) reuses the
-# objects of an earlier build of the same sources. LATENT_CCACHE=OFF disables it.
-option(LATENT_CCACHE "Compile through ccache when it is installed" ON)
-find_program(LATENT_CCACHE_PROGRAM ccache)
-if(LATENT_CCACHE AND LATENT_CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_CURRENT_SOURCE_DIR}
-    CCACHE_NOHASHDIR=1 CCACHE_SLOPPINESS=pch_defines,time_macros ${LATENT_CCACHE_PROGRAM})
-endif()
 include(LatentWarnings)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

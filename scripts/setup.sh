@@ -9,7 +9,7 @@ packages=(
   libfast-float-dev libboost-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang clang-14 libclang-rt-14-dev libfuzzer-14-dev clang-format
-  python3 python3-numpy python3-matplotlib bc time ccache
+  python3 python3-numpy python3-matplotlib bc time
 )
 
 missing=()
