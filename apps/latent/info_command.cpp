@@ -7,37 +7,15 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "latent/core/summary.hpp"
 #include "text_table.hpp"
 
 namespace latent::cli {
 namespace {
 
-struct ColumnStats {
-  double mean = 0, sd = 0, min = 0, max = 0;
-  std::size_t non_finite = 0;
-};
-
-ColumnStats stats(const std::vector<double>& x) {
-  ColumnStats s;
-  s.min = std::numeric_limits<double>::infinity();
-  s.max = -s.min;
-  double n = 0, mean = 0, m2 = 0;  // Welford: stable for long biased series
-  for (double v : x) {
-    if (!std::isfinite(v)) {
-      ++s.non_finite;
-      continue;
-    }
-    n += 1;
-    const double d = v - mean;
-    mean += d / n;
-    m2 += d * (v - mean);
-    s.min = std::min(s.min, v);
-    s.max = std::max(s.max, v);
-  }
-  s.mean = mean;
-  s.sd = n > 1 ? std::sqrt(m2 / (n - 1)) : 0.0;
-  return s;
-}
+// Mean and SD without overflow (issue 9: ±1e308 printed nan): latent::summary_statistics.
+using ColumnStats = SummaryStatistics;
+ColumnStats stats(const std::vector<double>& x) { return summary_statistics(x); }
 
 void run(InputArgs in, const OutputArgs& out) {
   const bool rate_known = in.rate_hz > 0 || !in.time_column.empty();
