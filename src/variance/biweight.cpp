@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -81,18 +82,39 @@ double biweight_scale_efficiency(double c) {
   return g * g / (2.0 * (m2 - m * m));
 }
 
+namespace {
+// E[χ'(Z)Z]/c² = E[2a(1 − a)³(1 − 5a)]: negative below c₀, positive above.
+double slope_at_truth(double c) {
+  return expect(truncated_moments(c), std::array<double, 6>{0, 2, -16, 36, -32, 10});
+}
+}  // namespace
+
+double biweight_branch_point() {
+  // slope_at_truth(1.5) < 0 < slope_at_truth(3): one sign change (efficiency ≈ 0.18 and 0.11 on
+  // either side of the zero, from the table in docs/variance.md).
+  static const double c0 = [] {
+    double lo = 1.5, hi = 3.0;
+    for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (slope_at_truth(mid) < 0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }();
+  return c0;
+}
+
 double biweight_tuning_constant(double efficiency) {
-  if (!(efficiency > 0.0 && efficiency < 1.0))
-    throw InvalidArgument("biweight_tuning_constant: efficiency = " + std::to_string(efficiency) +
-                          ", expected a value in (0, 1)");
-  // The efficiency increases monotonically in c (→ 0 as c → 0, → 1 as c → ∞): bisection on a
-  // bracket, then a few secant steps are not needed at this precision.
-  double lo = 1e-3, hi = 1.0;
-  while (biweight_scale_efficiency(hi) < efficiency) {
-    lo = hi;
-    hi *= 2.0;
-    if (hi > 1e6) break;
+  if (!biweight_efficiency_accepted(efficiency)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "biweight tuning constant: Gaussian efficiency = %.6g, expected a value in "
+                  "[%g, %g] (the range on which the robust estimator is accepted)",
+                  efficiency, kBiweightMinEfficiency, kBiweightMaxEfficiency);
+    throw InvalidArgument(buf);
   }
+  // On (c₀, ∞) the efficiency increases from 0 to 1: bisection on [c₀, hi] with
+  // efficiency(hi) ≥ kBiweightMaxEfficiency (c(0.99) ≈ 11.8).
+  double lo = biweight_branch_point(), hi = 16.0;
   for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; ++it) {
     const double mid = 0.5 * (lo + hi);
     (biweight_scale_efficiency(mid) < efficiency ? lo : hi) = mid;

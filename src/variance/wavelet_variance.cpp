@@ -8,6 +8,8 @@
 
 #include "latent/core/distributions.hpp"
 #include "latent/core/error.hpp"
+#include "latent/core/message.hpp"
+#include "latent/core/screen.hpp"
 #include "variance/haar_pyramid.hpp"
 
 namespace latent::variance {
@@ -36,12 +38,19 @@ double check_input(std::span<const double> x, const WaveletVarianceOptions& opt,
   if (!(opt.alpha > 0.0 && opt.alpha < 1.0))
     throw InvalidArgument("wavelet_variance: alpha = " + std::to_string(opt.alpha) +
                           ", expected a value in (0, 1)");
-  if (opt.robust && opt.tuning_constant <= 0.0 && !(opt.efficiency > 0.0 && opt.efficiency < 1.0))
-    throw InvalidArgument("wavelet_variance: efficiency = " + std::to_string(opt.efficiency) +
-                          ", expected a value in (0, 1)");
-  if (opt.robust && !(opt.tuning_constant >= 0.0 && std::isfinite(opt.tuning_constant)))
-    throw InvalidArgument("wavelet_variance: tuning_constant = " +
-                          std::to_string(opt.tuning_constant) + ", expected 0 (automatic) or > 0");
+  if (opt.robust && opt.tuning_constant <= 0.0 && !biweight_efficiency_accepted(opt.efficiency))
+    throw InvalidArgument("wavelet_variance: robust Gaussian efficiency (options.efficiency) = " +
+                          format_number(opt.efficiency) + ", expected a value in [" +
+                          format_number(kBiweightMinEfficiency) + ", " +
+                          format_number(kBiweightMaxEfficiency) + "]");
+  // A constant below the branch point c₀ makes the estimator inconsistent (biweight.hpp).
+  if (opt.robust &&
+      !(opt.tuning_constant == 0.0 ||
+        (opt.tuning_constant > biweight_branch_point() && std::isfinite(opt.tuning_constant))))
+    throw InvalidArgument(
+        "wavelet_variance: biweight tuning constant (options.tuning_constant) = " +
+        format_number(opt.tuning_constant) + ", expected 0 (automatic) or a finite value > " +
+        format_number(biweight_branch_point()) + " (the consistent branch)");
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
     throw InvalidArgument("wavelet_variance: rate_hz = " + std::to_string(rate_hz) +
                           ", expected a finite value > 0");
