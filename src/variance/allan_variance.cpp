@@ -7,6 +7,7 @@
 
 #include "latent/core/distributions.hpp"
 #include "latent/core/error.hpp"
+#include "latent/core/screen.hpp"
 #include "variance/allan_intervals.hpp"
 #include "variance/haar_pyramid.hpp"
 
@@ -42,10 +43,8 @@ void check_series(std::span<const double> v, const char* fn, const char* name, s
   if (v.size() < min_n)
     throw InvalidArgument(std::string(fn) + ": " + name + " has " + std::to_string(v.size()) +
                           " samples, expected at least " + std::to_string(min_n));
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]))
-      throw InvalidArgument(std::string(fn) + ": " + name + "[" + std::to_string(i) +
-                            "] = " + std::to_string(v[i]) + ", expected a finite number");
+  // Finite and not so large that squared differences overflow (issue 9: ±1e308 gave dev nan).
+  screen_series(v, name, fn);
 }
 
 void check_options(const AllanOptions& opt, const char* fn) {

@@ -30,6 +30,9 @@ double check_input(std::span<const double> x, const WaveletVarianceOptions& opt,
       if (!std::isfinite(x[i]))
         throw InvalidArgument("wavelet_variance: x[" + std::to_string(i) +
                               "] = " + std::to_string(x[i]) + ", expected a finite number");
+  // Magnitude: squared Haar coefficients of values near DBL_MAX overflow (issue 9: ±1e308 gave
+  // numerical_failure, not bad input).
+  screen_series(x, "x", "wavelet_variance");
   const int jmax = floor_log2(static_cast<std::int64_t>(x.size()));
   if (opt.levels < 0 || opt.levels > jmax)
     throw InvalidArgument("wavelet_variance: levels = " + std::to_string(opt.levels) +
