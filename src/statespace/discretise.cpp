@@ -6,6 +6,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "latent/core/error.hpp"
+#include "latent/statespace/covariance_check.hpp"
 
 namespace latent::statespace {
 
@@ -28,6 +29,7 @@ Discretised discretise(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G_in,
     throw InvalidArgument(fmt::format("discretise: dt = {}, expected a finite value > 0", dt));
   if (!F.allFinite() || !G.allFinite() || !Qc.allFinite())
     throw InvalidArgument("discretise: F, G or Qc has a non-finite entry");
+  check_covariance(Qc, "Qc", "discretise");
   if (options.method == DiscretisationMethod::taylor && options.taylor_order < 1)
     throw InvalidArgument(
         fmt::format("discretise: taylor_order = {}, expected ≥ 1", options.taylor_order));

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "latent/core/error.hpp"
+#include "latent/statespace/covariance_check.hpp"
 
 namespace latent::statespace {
 namespace {
@@ -37,6 +38,11 @@ void DiscreteModel::validate() const {
   if (!diffuse.empty() && static_cast<Eigen::Index>(diffuse.size()) != n)
     throw InvalidArgument(fmt::format("DiscreteModel: diffuse has {} flags, expected {} (or none)",
                                       diffuse.size(), n));
+  // Covariances (issue 9): a Q with a negative eigenvalue drives P indefinite and the filter
+  // reports nonsense (P → −1998) or an "innovation variance" failure far from the cause.
+  check_covariance(system.Q, "Q", "DiscreteModel");
+  check_covariance(system.R, "R", "DiscreteModel");
+  check_covariance(P0, "P0", "DiscreteModel");
 }
 
 ContinuousSystem companion_form(const Eigen::VectorXd& a, double qc) {

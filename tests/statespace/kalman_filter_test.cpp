@@ -204,7 +204,11 @@ TEST(KalmanFilter, ScalarUpdateMatchesClosedForm) {
 
 TEST(KalmanFilter, LossOfDefinitenessIsAStatus) {
   auto m = small_model();
-  m.system.R << -5.0, 0.0, 0.0, -5.0;  // makes S indefinite
+  // S = H P Hᵀ + R singular: no noise anywhere (an indefinite R or Q is now rejected on input by
+  // DiscreteModel::validate, issue 9).
+  m.system.R.setZero();
+  m.system.Q.setZero();
+  m.P0.setZero();
   const Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(3, 2);
   const auto f = ss::kalman_filter(m, Z);
   EXPECT_EQ(f.status, latent::Status::not_positive_definite);

@@ -23,7 +23,8 @@ struct Discretised {
   Eigen::MatrixXd B;    // n×p input gain ∫_0^Δt e^{Fs} ds L (empty if L empty)
 };
 
-// Throws InvalidArgument for non-square F, mismatched G/Qc/L, or dt ≤ 0 / non-finite.
+// Throws InvalidArgument for non-square F, mismatched G/Qc/L, dt ≤ 0 / non-finite, or a Qc that is
+// not symmetric positive semi-definite (covariance_check.hpp).
 Discretised discretise(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G,
                        const Eigen::MatrixXd& Qc, double dt,
                        const DiscretisationOptions& options = {}, const Eigen::MatrixXd& L = {});

@@ -31,7 +31,8 @@ struct DiscreteModel {
 
   Eigen::Index state_dim() const { return system.Phi.rows(); }
   Eigen::Index obs_dim() const { return system.H.rows(); }
-  // Throws InvalidArgument naming the first matrix with a wrong shape or a non-finite entry.
+  // Throws InvalidArgument naming the first matrix with a wrong shape or a non-finite entry, or the
+  // first of Q, R, P0 that is not symmetric positive semi-definite (covariance_check.hpp).
   void validate() const;
 };
 
