@@ -260,6 +260,16 @@ ColumnFit from_gmwm(const Series& s, const gmwm::Fit& f) {
   return c;
 }
 
+// The likelihood methods remove the sample mean for models without a level (docs/statespace.md):
+// a summary row and a JSON object say whether, and how much, in the series' unit.
+void add_mean_handling(ColumnFit& c, bool removed, double mean, const std::string& unit) {
+  c.summary.push_back({"mean", removed ? fmt::format("{}{} removed before the likelihood",
+                                                     num(mean, 8), unit.empty() ? "" : " " + unit)
+                                       : std::string("kept (the model's RW/RC/DR carries it)")});
+  c.json["mean"] = {{"removed", removed},
+                    {"value", removed ? nlohmann::json(mean) : nlohmann::json(nullptr)}};
+}
+
 ColumnFit from_mle(const Series& s, const statespace::MleResult& r, double confidence) {
   ColumnFit c = begin_fit(s, "mle", r.status, r.message, r.model);
   const auto units = per_sample_units(r.model, s.unit);
@@ -277,6 +287,7 @@ ColumnFit from_mle(const Series& s, const statespace::MleResult& r, double confi
                {"optimiser", fmt::format("BFGS, {} iterations, {} likelihood passes", r.iterations,
                                          r.evaluations)}};
   common_json(c, s);
+  add_mean_handling(c, r.mean_removed, r.removed_mean, s.unit);
   c.json["theta"] = vec(r.theta);
   c.json["covariance"] = mat(r.covariance);
   c.json["loglik"] = r.loglik;
@@ -300,6 +311,7 @@ ColumnFit from_em(const Series& s, const statespace::EmResult& r) {
       {"log-likelihood", num(r.loglik, 10)},
       {"EM", fmt::format("{} iterations (no intervals: use --method mle for them)", r.iterations)}};
   common_json(c, s);
+  add_mean_handling(c, r.mean_removed, r.removed_mean, s.unit);
   c.json["theta"] = vec(r.theta);
   c.json["loglik"] = r.loglik;
   c.json["iterations"] = r.iterations;

@@ -12,6 +12,7 @@
 #include "latent/core/error.hpp"
 #include "latent/statespace/process_state_space.hpp"
 #include "latent/statespace/rts_smoother.hpp"
+#include "statespace/series_prep.hpp"
 #include "statespace/start_values.hpp"
 
 namespace latent::statespace {
@@ -166,14 +167,6 @@ double relative_change(double l_new, double l_old) {
 EmResult fit_em(const SeriesView& series, const process::Model& model_in,
                 const EmOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
-  if (series.size() < 3)
-    throw InvalidArgument(
-        fmt::format("fit_em: series has {} samples, expected at least 3", series.size()));
-  for (std::size_t k = 0; k < series.size(); ++k)
-    if (std::isinf(series.samples[k]))
-      throw InvalidArgument(
-          fmt::format("fit_em: series sample {} is {}, expected a finite value or NaN (missing)", k,
-                      series.samples[k]));
   if (model_in.size() == 0)
     throw InvalidArgument("fit_em: model is empty, expected e.g. \"RW+WN\"");
   if (!(options.tolerance > 0))
@@ -197,16 +190,20 @@ EmResult fit_em(const SeriesView& series, const process::Model& model_in,
 
   process::Model model = model_in;
   model.set_rate_hz(series.rate_hz);
-  model = detail::with_start_values(model, detail::moments(series.samples));
+  const detail::PreparedSeries prep = detail::prepare_series(series, model_in, "fit_em");
+  model = detail::with_start_values(model, detail::moments(prep.y));
   EmContext cx;
-  cx.y = series.samples;
+  cx.y = prep.y;
   cx.fo.initialisation = options.initialisation;
   cx.fo.store = true;
   cx.has_dr = has_dr;
 
   EmResult res;
   res.names = model.parameter_names();
+  res.mean_removed = prep.mean_removed;
+  res.removed_mean = prep.mean;
   auto finish = [&](const process::Model& m) {
+    res.message += (res.message.empty() ? "" : "; ") + prep.note;
     res.model = m;
     res.theta = m.values();
     res.elapsed_s =

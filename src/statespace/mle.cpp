@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include <fmt/format.h>
 #include <Eigen/Cholesky>
@@ -11,38 +12,17 @@
 #include "latent/core/error.hpp"
 #include "latent/statespace/process_state_space.hpp"
 #include "statespace/bfgs.hpp"
+#include "statespace/series_prep.hpp"
 #include "statespace/start_values.hpp"
 
 namespace latent::statespace {
-namespace {
-
-void require_series(const SeriesView& s, const char* who) {
-  if (s.size() < 3)
-    throw InvalidArgument(
-        fmt::format("{}: series has {} samples, expected at least 3", who, s.size()));
-  std::size_t observed = 0;
-  for (std::size_t k = 0; k < s.size(); ++k) {
-    const double v = s.samples[k];
-    if (std::isinf(v))
-      throw InvalidArgument(
-          fmt::format("{}: series sample {} is {}, expected a finite value or "
-                      "NaN (missing)",
-                      who, k, v));
-    observed += std::isnan(v) ? 0 : 1;
-  }
-  if (observed < 3)
-    throw InvalidArgument(
-        fmt::format("{}: series has {} observed samples, expected at least 3", who, observed));
-}
-
-}  // namespace
-
 MleResult fit_mle(const SeriesView& series, const process::Model& model_in,
                   const MleOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
-  require_series(series, "fit_mle");
   if (model_in.size() == 0)
     throw InvalidArgument("fit_mle: model is empty, expected e.g. \"RW+WN\"");
+  const detail::PreparedSeries prep = detail::prepare_series(series, model_in, "fit_mle");
+  const std::span<const double> y = prep.y;
   model_in.require_identifiable();
   if (!(options.confidence > 0 && options.confidence < 1))
     throw InvalidArgument(
@@ -50,7 +30,7 @@ MleResult fit_mle(const SeriesView& series, const process::Model& model_in,
 
   process::Model model = model_in;
   model.set_rate_hz(series.rate_hz);
-  const detail::SeriesMoments mom = detail::moments(series.samples);
+  const detail::SeriesMoments mom = detail::moments(y);
   model = detail::with_start_values(model, mom);
   const Eigen::Index p = static_cast<Eigen::Index>(model.parameter_count());
 
@@ -72,7 +52,7 @@ MleResult fit_mle(const SeriesView& series, const process::Model& model_in,
   auto negloglik = [&](const Eigen::VectorXd& x) -> double {
     try {
       work.set_from_unconstrained(scale.cwiseProduct(x));
-      const FilterResult f = process_loglik(series.samples, work, fo);
+      const FilterResult f = process_loglik(y, work, fo);
       if (f.status != Status::ok) return std::numeric_limits<double>::infinity();
       last_obs = f.observations;
       return -f.loglik;
@@ -97,7 +77,9 @@ MleResult fit_mle(const SeriesView& series, const process::Model& model_in,
   res.loglik = -br.f;
   negloglik(br.x);
   res.observations = last_obs;
-  res.message = br.message;
+  res.message = br.message + "; " + prep.note;
+  res.mean_removed = prep.mean_removed;
+  res.removed_mean = prep.mean;
   if (!std::isfinite(br.f)) {
     res.status = Status::numerical_failure;
   } else if (!br.converged) {

@@ -40,10 +40,16 @@ struct EmResult {
   int em_steps = 0;                  // E-steps (Kalman filter + RTS smoother passes): the cost
   int accelerated = 0;               // SQUAREM cycles whose extrapolated point was accepted
   double elapsed_s = 0.0;
+  // Mean handling (docs/statespace.md): for a model without a level-carrying component (RW, RC,
+  // DR) the sample mean of the observed values is removed before the likelihood and reported
+  // here, in the series' unit; otherwise mean_removed is false and removed_mean 0.
+  bool mean_removed = false;
+  double removed_mean = 0.0;
 };
 
 // Supported codes: WN, RW, DR, AR1, GM (others throw InvalidArgument naming the code). DR needs a
-// WN component (otherwise the complete-data model is degenerate).
+// WN component (otherwise the complete-data model is degenerate). The series is screened like
+// fit_mle's (finite or NaN, not constant, |sample| ≤ kMaxAbsSample) and its mean handled the same.
 EmResult fit_em(const SeriesView& series, const process::Model& model,
                 const EmOptions& options = {});
 

@@ -41,10 +41,16 @@ struct MleResult {
   int evaluations = 0;  // likelihood passes
   double elapsed_s = 0.0;
   int observations = 0;  // observations in the likelihood
+  // Mean handling (docs/statespace.md): for a model without a level-carrying component (RW, RC,
+  // DR) the sample mean of the observed values is removed before the likelihood and reported
+  // here, in the series' unit; otherwise mean_removed is false and removed_mean 0.
+  bool mean_removed = false;
+  double removed_mean = 0.0;
 };
 
 // Throws InvalidArgument for an empty/short series, non-finite samples other than NaN (missing),
-// an empty model or one that is not identifiable.
+// a constant series, |sample| > kMaxAbsSample (core/screen.hpp), an empty model or one that is not
+// identifiable.
 MleResult fit_mle(const SeriesView& series, const process::Model& model,
                   const MleOptions& options = {});
 
