@@ -22,7 +22,12 @@ void run(InputArgs in, const OutputArgs& out) {
   if (!rate_known) in.rate_hz = 1.0;  // placeholder: reported as unknown
   const io::SeriesFile f = load_input(in, /*require_finite=*/false);
   const double rate = f.series.empty() ? 0.0 : f.series[0].rate_hz;
-  const double duration = rate_known && rate > 0 ? static_cast<double>(f.rows) / rate : 0.0;
+  // From a time column the duration counts the missing samples of real gaps back in.
+  const double duration =
+      !rate_known || !(rate > 0)
+          ? 0.0
+          : (f.rate ? static_cast<double>(f.rows + f.rate->missing_samples) / rate
+                    : static_cast<double>(f.rows) / rate);
 
   nlohmann::json j;
   j["file"] = in.path;
@@ -31,10 +36,16 @@ void run(InputArgs in, const OutputArgs& out) {
   j["rate_source"] = in.time_column.empty() ? (rate_known ? "given" : "unknown") : "time column";
   j["duration_s"] = rate_known ? nlohmann::json(duration) : nlohmann::json(nullptr);
   if (f.rate) {
-    j["time"] = {{"median_dt_s", f.rate->median_dt_s},
-                 {"max_relative_jitter", f.rate->max_rel_jitter},
-                 {"gaps", f.rate->gap_count},
-                 {"largest_gap_s", f.rate->largest_gap_s}};
+    const auto& r = *f.rate;
+    j["time"] = {{"median_dt_s", r.median_dt_s},
+                 {"span_s", r.span_s},
+                 {"rate_from_median_dt_hz", r.median_rate_hz},
+                 {"jitter", {{"rms_s", r.jitter_rms_s}, {"max_relative", r.max_rel_jitter}}},
+                 {"gaps",
+                  {{"count", r.gap_count},
+                   {"missing_samples", r.missing_samples},
+                   {"largest_s", r.largest_gap_s},
+                   {"threshold_s", r.gap_threshold_s}}}};
   }
   j["warnings"] = f.warnings;
   std::vector<ColumnStats> st;
@@ -68,10 +79,14 @@ void run(InputArgs in, const OutputArgs& out) {
       fmt::print("sampling rate: unknown (give --rate HZ or --time-column NAME)\n");
     }
     if (f.rate) {
-      fmt::print("time steps: median {} s, max jitter {} %, {} gap(s){}\n",
-                 num(f.rate->median_dt_s), num(100.0 * f.rate->max_rel_jitter, 3),
-                 f.rate->gap_count,
-                 f.rate->gap_count ? ", largest " + num(f.rate->largest_gap_s) + " s" : "");
+      const auto& r = *f.rate;
+      fmt::print("time steps: median {} s ({} Hz), span {} s\n", num(r.median_dt_s),
+                 num(r.median_rate_hz, 8), num(r.span_s));
+      fmt::print("jitter: RMS {} s, max {} % of the median step\n", num(r.jitter_rms_s),
+                 num(100.0 * r.max_rel_jitter, 3));
+      fmt::print("gaps: {} (dt > {} s), {} missing sample(s){}\n", r.gap_count,
+                 num(r.gap_threshold_s), r.missing_samples,
+                 r.gap_count ? ", largest " + num(r.largest_gap_s) + " s" : "");
     }
     TextTable t({"column", "unit", "mean", "sd", "min", "max", "non-finite"});
     for (std::size_t i = 0; i < f.series.size(); ++i) {
