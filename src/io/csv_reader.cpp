@@ -3,6 +3,7 @@
 // in the "C" locale).
 #include <fast_float/fast_float.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -42,12 +43,13 @@ std::string_view cut_comment(std::string_view line, char comment) {
 
 class LineReader {
  public:
-  explicit LineReader(std::string_view text) : text_(text) {}
-  // Next physical line without its '\n' or "\r\n"; false at the end.
+  // `eol` is '\n' (LF and CRLF files) or '\r' (classic Mac OS CR-only files).
+  LineReader(std::string_view text, char eol) : text_(text), eol_(eol) {}
+  // Next physical line without its '\n' or "\r\n" (or '\r'); false at the end.
   bool next(std::string_view& line, std::size_t& number) {
     if (pos_ >= text_.size()) return false;
     const char* start = text_.data() + pos_;
-    const void* nl = std::memchr(start, '\n', text_.size() - pos_);
+    const void* nl = std::memchr(start, eol_, text_.size() - pos_);
     std::size_t len =
         nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - start) : text_.size() - pos_;
     pos_ += len + 1;
@@ -59,9 +61,49 @@ class LineReader {
 
  private:
   std::string_view text_;
+  char eol_ = '\n';
   std::size_t pos_ = 0;
   std::size_t line_ = 0;
 };
+
+// Text that is not UTF-8/ASCII would otherwise reach the header as a column name of raw bytes.
+// Looks at the first 4 KiB: a UTF-16 byte-order mark, NUL bytes at one parity only (UTF-16 text
+// without a mark: every ASCII character has a zero high byte), or any other NUL (binary data; NUL
+// never occurs in text).
+void reject_non_text(std::string_view text, std::string_view source) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  const std::string utf16_hint =
+      "; latent reads ASCII or UTF-8 text: convert it first (e.g. iconv -f UTF-16 -t UTF-8)";
+  if (text.size() >= 2 &&
+      ((byte(0) == 0xFF && byte(1) == 0xFE) || (byte(0) == 0xFE && byte(1) == 0xFF))) {
+    throw IoError(std::string(source) + ": the file is UTF-16 text (byte-order mark " +
+                  (byte(0) == 0xFF ? "FF FE" : "FE FF") + ")" + utf16_hint);
+  }
+  const std::size_t n = std::min<std::size_t>(text.size(), 4096);
+  std::size_t nul_even = 0, nul_odd = 0, first_nul = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (byte(i) != 0) continue;
+    (i % 2 ? nul_odd : nul_even) += 1;
+    first_nul = std::min(first_nul, i);
+  }
+  if (nul_even + nul_odd == 0) return;
+  // UTF-16 ASCII-range text: about half of the bytes are NUL, all at the same parity.
+  const std::size_t pairs = n / 2;
+  if (pairs > 0 && (nul_even == 0 || nul_odd == 0) && (nul_even + nul_odd) * 10 >= pairs * 9) {
+    throw IoError(std::string(source) + ": the file looks like UTF-16 text without a byte-order " +
+                  "mark (every " + (nul_odd ? "second" : "first") + " byte of a pair is NUL)" +
+                  utf16_hint);
+  }
+  throw IoError(std::string(source) + ": binary data, not text (NUL byte at offset " +
+                std::to_string(first_nul) +
+                "); for headerless binary samples use --format raw (with --raw-columns/--dtype)");
+}
+
+// '\r' when the text has CR but no LF line endings (classic Mac OS), else '\n'.
+char line_ending(std::string_view text) {
+  if (std::memchr(text.data(), '\n', text.size()) != nullptr) return '\n';
+  return std::memchr(text.data(), '\r', text.size()) != nullptr ? '\r' : '\n';
+}
 
 struct Field {
   std::string_view text;  // content (inside the quotes when quoted, "" escapes not undone)
@@ -319,7 +361,8 @@ Table Parser::run(std::string_view text) {
       static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
     text.remove_prefix(3);  // UTF-8 byte-order mark
   }
-  LineReader reader(text);
+  reject_non_text(text, source_);
+  LineReader reader(text, line_ending(text));
   std::string_view line;
   std::size_t number = 0;
   for (std::size_t i = 0; i < opt_.skip_lines; ++i) {
@@ -405,7 +448,9 @@ Table Parser::run(std::string_view text) {
     if (!reserved) {
       // Reserve from the first data row's width (+10 % for rows with longer numbers): most
       // recordings have rows of similar width, and regrowth would copy every column.
-      const std::size_t estimate = text.size() / (line.size() + 1) * 11 / 10 + 16;
+      // Written so that no product can wrap: estimate ≤ text.size().
+      std::size_t estimate = text.size() / (line.size() + 1);
+      estimate += estimate / 10 + 16;
       for (auto& o : out_) o.reserve(std::min(estimate, text.size() / 2 + 1));
       reserved = true;
     }

@@ -12,6 +12,7 @@
 
 #include "io/file_bytes.hpp"
 #include "latent/core/error.hpp"
+#include "latent/core/message.hpp"
 #include "latent/io/atomic_file.hpp"
 
 namespace latent::io {
@@ -72,6 +73,7 @@ class DictScanner {
     for (;;) {
       skip_ws();
       if (i_ < s_.size() && s_[i_] == ')') break;
+      if (i_ < s_.size() && s_[i_] == '-') bad(source_, "shape has a negative dimension");
       std::size_t v = 0;
       std::size_t digits = 0;
       while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) {
@@ -109,7 +111,7 @@ NpyHeader parse_header(std::string_view dict, std::string_view source) {
                        (descr[0] == '<' || descr[0] == '>' || descr[0] == '=') &&
                        (descr[1] == 'f' || descr[1] == 'i') && (descr[2] == '4' || descr[2] == '8');
   if (!ok_form) {
-    throw IoError(std::string(source) + ": .npy dtype '" + descr +
+    throw IoError(std::string(source) + ": .npy dtype '" + truncate_for_message(descr) +
                   "' is not supported; expected '<f8', '<f4', '>f8', '>f4', '<i4' or '<i8'");
   }
   h.endian = descr[0] == '=' ? '<' : descr[0];

@@ -1,5 +1,6 @@
 #include "latent/io/raw.hpp"
 
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -15,14 +16,27 @@ Table read_raw(const std::filesystem::path& path, const RawOptions& options) {
   }
   const detail::Bytes bytes = detail::read_file_bytes(path);
   const std::size_t item = options.dtype == RawDtype::f64 ? 8 : 4;
-  const std::size_t row_bytes = item * options.columns;
+  const char* dtype_name = item == 8 ? "float64" : "float32";
+  // columns × item can wrap (2^61 × 8 = 0 → division by zero): check the product first.
+  std::size_t row_bytes = 0;
+  if (__builtin_mul_overflow(item, options.columns, &row_bytes)) {
+    throw InvalidArgument("columns: " + std::to_string(options.columns) + "; a row of that many " +
+                          dtype_name + " values exceeds the addressable size (expected at most " +
+                          std::to_string(SIZE_MAX / item) + " columns) for '" + path.string() +
+                          "'");
+  }
   if (bytes.size() == 0) throw IoError(path.string() + ": raw file is empty");
+  if (bytes.size() < row_bytes) {
+    throw IoError(path.string() + ": raw file holds " + std::to_string(bytes.size()) +
+                  " bytes, less than one row of " + std::to_string(options.columns) +
+                  " column(s) x " + std::to_string(item) + "-byte " + dtype_name +
+                  "; wrong dtype or column count?");
+  }
   if (bytes.size() % row_bytes != 0) {
     throw IoError(path.string() + ": raw file holds " + std::to_string(bytes.size()) +
                   " bytes, not a multiple of " + std::to_string(row_bytes) + " (" +
                   std::to_string(options.columns) + " column(s) x " + std::to_string(item) +
-                  "-byte " + (item == 8 ? "float64" : "float32") +
-                  "); wrong dtype or column count?");
+                  "-byte " + dtype_name + "); wrong dtype or column count?");
   }
   const std::size_t rows = bytes.size() / row_bytes;
   Table t;

@@ -147,8 +147,11 @@ class Parser {
     skip_ws();
     if (i_ < s_.size() && s_[i_] == '(') values(*proto);
     if (m.size() + static_cast<std::size_t>(count) > kMaxComponents) {
-      fail(code_pos, "too many components at " + quoted(code),
-           "at most " + std::to_string(kMaxComponents));
+      // The reason first: the text itself may be very long and is not repeated.
+      throw InvalidArgument("model text: too many components (at most " +
+                            std::to_string(kMaxComponents) + " components; component " +
+                            std::to_string(kMaxComponents + 1) + " would be " + quoted(code) +
+                            " at column " + std::to_string(code_pos + 1) + ")");
     }
     for (int k = 0; k < count; ++k) m.add(proto->clone());
   }
