@@ -1,7 +1,10 @@
 #include "latent/core/screen.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "latent/core/error.hpp"
 #include "latent/core/message.hpp"
@@ -16,17 +19,36 @@ ScreenSummary screen_series(std::span<const double> x, std::string_view name,
   bool varies = false;
   double sum = 0.0;  // |v| ≤ 2^480 once screened: a double sum of < 2^540 terms cannot overflow
   if (!opt.allow_missing) {
-    // Fast path (one branch-free pass; the slow loop below runs only to name a bad sample).
-    double z = 0.0, mx = 0.0;
-    std::size_t differ = 0;
+    // Fast path: one vectorised, chunk-parallel pass (the slow loop below runs only to name a bad
+    // sample). Partial sums are combined in chunk order: the same result for any thread count.
+    constexpr std::int64_t kChunk = 1 << 16;
+    const auto n = static_cast<std::int64_t>(x.size());
+    const std::int64_t chunks = (n + kChunk - 1) / kChunk;
+    std::vector<double> part(static_cast<std::size_t>(chunks), 0.0);
+    const double* p = x.data();
     first = x.empty() ? 0.0 : x[0];
-    for (const double v : x) {
-      z += v * 0.0;  // 0 for finite v, NaN for ±inf/NaN
-      mx = std::abs(v) > mx ? std::abs(v) : mx;
-      differ += v != first;
-      sum += v;
+    double z = 0.0, mx = 0.0;
+    std::int64_t differ = 0;
+#pragma omp parallel for schedule(static) reduction(+ : z, differ) reduction(max : mx) if (chunks > 4)
+    for (std::int64_t c = 0; c < chunks; ++c) {
+      const std::int64_t e = std::min(n, (c + 1) * kChunk);
+      double zc = 0.0, mc = 0.0, sc = 0.0;
+      std::int64_t dc = 0;
+#pragma omp simd reduction(+ : zc, sc, dc) reduction(max : mc)
+      for (std::int64_t i = c * kChunk; i < e; ++i) {
+        const double v = p[i];
+        zc += v * 0.0;  // 0 for finite v, NaN for ±inf/NaN
+        mc = std::max(mc, std::abs(v));
+        dc += v != first;
+        sc += v;
+      }
+      part[static_cast<std::size_t>(c)] = sc;
+      z += zc;
+      mx = std::max(mx, mc);
+      differ += dc;
     }
     if (z == 0.0) {
+      for (const double v : part) sum += v;
       s.observed = x.size();
       s.max_abs = mx;
       varies = differ > 0;

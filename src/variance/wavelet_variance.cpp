@@ -19,20 +19,14 @@ int floor_log2(std::int64_t n) {
   return static_cast<int>(std::bit_width(static_cast<std::uint64_t>(n))) - 1;
 }
 
-// Returns the mean of x (one pass that also screens for non-finite values).
+// Returns the mean of x (one pass that also screens for non-finite and overflowing values).
 double check_input(std::span<const double> x, const WaveletVarianceOptions& opt, double rate_hz) {
   if (x.size() < 4)
     throw InvalidArgument("wavelet_variance: x has " + std::to_string(x.size()) +
                           " samples, expected at least 4");
-  double mean = 0;
-  if (!detail::finite_mean(x, mean))
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (!std::isfinite(x[i]))
-        throw InvalidArgument("wavelet_variance: x[" + std::to_string(i) +
-                              "] = " + std::to_string(x[i]) + ", expected a finite number");
-  // Magnitude: squared Haar coefficients of values near DBL_MAX overflow (issue 9: ±1e308 gave
-  // numerical_failure, not bad input).
-  screen_series(x, "x", "wavelet_variance");
+  // Finite, and no magnitude whose squared Haar coefficients overflow (issue 9: ±1e308 gave
+  // numerical_failure, not bad input); the same pass gives the mean.
+  const double mean = screen_series(x, "x", "wavelet_variance").mean;
   const int jmax = floor_log2(static_cast<std::int64_t>(x.size()));
   if (opt.levels < 0 || opt.levels > jmax)
     throw InvalidArgument("wavelet_variance: levels = " + std::to_string(opt.levels) +
@@ -57,8 +51,7 @@ double check_input(std::span<const double> x, const WaveletVarianceOptions& opt,
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
     throw InvalidArgument("wavelet_variance: rate_hz = " + std::to_string(rate_hz) +
                           ", expected a finite value > 0");
-  // All finite but the sum overflowed: any offset gives the same sums, the first sample will do.
-  return std::isfinite(mean) ? mean : x[0];
+  return mean;  // |x| ≤ 2^480: the sum cannot overflow
 }
 
 // Mean of χ(w/s)/c² and of its t-derivative, s = e^t (MATHS 2.5), over the level's coefficients
