@@ -90,8 +90,8 @@ double slope_at_truth(double c) {
 }  // namespace
 
 double biweight_branch_point() {
-  // slope_at_truth(1.5) < 0 < slope_at_truth(3): one sign change (efficiency ≈ 0.18 and 0.11 on
-  // either side of the zero, from the table in docs/variance.md).
+  // slope_at_truth(1.5) < 0 < slope_at_truth(3) (efficiencies 0.18 and 0.11 there, so neither end
+  // is near the zero) with a single sign change in between: bisection.
   static const double c0 = [] {
     double lo = 1.5, hi = 3.0;
     for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) {
