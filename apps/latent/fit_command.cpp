@@ -12,12 +12,14 @@
 #include "exit_codes.hpp"
 #include "fit_report.hpp"
 #include "latent/core/error.hpp"
+#include "latent/core/message.hpp"
 #include "latent/core/units.hpp"
 #include "latent/gmwm/fit.hpp"
 #include "latent/io/atomic_file.hpp"
 #include "latent/io/kalibr.hpp"
 #include "latent/statespace/em.hpp"
 #include "latent/statespace/mle.hpp"
+#include "latent/variance/biweight.hpp"
 #include "model_arg.hpp"
 #include "text_table.hpp"
 
@@ -114,13 +116,16 @@ ColumnFit fit_column(const Series& s, const FitArgs& a) {
   if (with_start) {
     process::Model start = parse_model_arg(a.start, s.name);
     if (start.to_string().empty() || !start.has_values())
-      throw InvalidArgument("--start '" + start.to_string() + "': every parameter needs a value");
+      throw InvalidArgument("--start '" + truncate_for_message(start.to_string()) +
+                            "': every parameter needs a value");
     // The start gives values for the model's parameters: a different structure would silently
     // fit another model.
     if (structure(start) != structure(model))
-      throw InvalidArgument("--start '" + start.to_string() + "' has the components " +
-                            structure(start) + ", but --model '" + model.to_string() + "' has " +
-                            structure(model) + "; expected a start for the same components");
+      throw InvalidArgument("--start '" + truncate_for_message(start.to_string()) +
+                            "' has the components " + truncate_for_message(structure(start)) +
+                            ", but --model '" + truncate_for_message(model.to_string()) + "' has " +
+                            truncate_for_message(structure(model)) +
+                            "; expected a start for the same components");
     model = std::move(start);
   }
   if (a.method == "gmwm") {
@@ -297,7 +302,13 @@ void register_fit_command(CLI::App& app) {
       ->check(integer_in(10, 100000))
       ->capture_default_str();
   cmd->add_flag("--robust", a->robust, "Robust GMWM (biweight wavelet variance)");
-  cmd->add_option("--eff", a->eff, "Gaussian efficiency of the robust WV")->capture_default_str();
+  cmd->add_option("--eff", a->eff,
+                  fmt::format("Gaussian efficiency of the robust WV, in [{}, {}]",
+                              latent::variance::kBiweightMinEfficiency,
+                              latent::variance::kBiweightMaxEfficiency))
+      ->check(number_in(latent::variance::kBiweightMinEfficiency,
+                        latent::variance::kBiweightMaxEfficiency, false, false))
+      ->capture_default_str();
   cmd->add_option("--levels", a->levels, "Fit WV levels B or A-B only (1-based)");
   cmd->add_option("--start", a->start, "Starting values: model text with values, or @FILE");
   cmd->add_option("--seed", a->seed, "Seed of every random stream (bootstrap), 0 … 2^64−1")

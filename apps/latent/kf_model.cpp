@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "latent/core/error.hpp"
+#include "latent/core/message.hpp"
 #include "latent/process/model.hpp"
 #include "latent/statespace/discretise.hpp"
 #include "latent/statespace/process_state_space.hpp"
@@ -168,7 +169,7 @@ statespace::DiscreteModel build_kf_model(const KfModelFile& f, double rate_hz) {
     m.set_rate_hz(rate_hz);
     if (!m.has_values())
       throw InvalidArgument(fmt::format("{}: key 'model' \"{}\" needs values for every parameter",
-                                        file, m.to_string()));
+                                        file, truncate_for_message(m.to_string())));
     const auto s = statespace::process_state_space(m);
     if (s.has_drift)
       throw InvalidArgument(

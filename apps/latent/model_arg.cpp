@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "latent/core/error.hpp"
+#include "latent/core/message.hpp"
 
 namespace latent::cli {
 namespace {
@@ -40,7 +41,7 @@ process::Model parse_model_text(const std::string& text) {
   try {
     return process::Model::parse(text);
   } catch (const InvalidArgument& e) {
-    throw InvalidArgument("model '" + text + "': " + e.what());
+    throw InvalidArgument("model '" + truncate_for_message(text) + "': " + e.what());
   }
 }
 

@@ -15,6 +15,7 @@
 #include "exit_codes.hpp"
 #include "fit_report.hpp"
 #include "latent/core/error.hpp"
+#include "latent/core/message.hpp"
 #include "latent/core/random.hpp"
 #include "latent/io/csv.hpp"
 #include "latent/io/npy.hpp"
@@ -81,7 +82,7 @@ void require_finite_simulation(const std::vector<double>& x, const std::string& 
       throw InvalidArgument(fmt::format(
           "--model '{}': column '{}' overflows double precision at sample {} of {} ({}); "
           "expected parameters whose simulated values stay finite",
-          m.to_string(), column, i, x.size(), x[i]));
+          truncate_for_message(m.to_string()), column, i, x.size(), x[i]));
   }
 }
 
@@ -119,7 +120,7 @@ void run(const SimulateArgs& a) {
     for (const auto& entry : model_texts(arg)) {
       process::Model m = parse_model_text(entry.text);
       if (!m.has_values())
-        throw InvalidArgument("--model '" + m.to_string() +
+        throw InvalidArgument("--model '" + truncate_for_message(m.to_string()) +
                               "': every parameter needs a value to simulate, e.g. "
                               "\"WN(sigma2=1e-4)+RW(gamma2=1e-9)\"");
       m.set_rate_hz(a.rate_hz);

@@ -4,6 +4,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "latent/variance/biweight.hpp"
 #include "latent/variance/wavelet_variance.hpp"
 #include "text_table.hpp"
 
@@ -106,7 +107,12 @@ void register_wv_command(CLI::App& app) {
   auto out = std::make_shared<OutputArgs>();
   add_input_args(*cmd, *in);
   cmd->add_flag("--robust", a->robust, "Robust (Tukey biweight) wavelet variance");
-  cmd->add_option("--eff", a->eff, "Gaussian efficiency of the robust estimator, in (0, 1)")
+  cmd->add_option("--eff", a->eff,
+                  fmt::format("Gaussian efficiency of the robust estimator, in [{}, {}]",
+                              latent::variance::kBiweightMinEfficiency,
+                              latent::variance::kBiweightMaxEfficiency))
+      ->check(number_in(latent::variance::kBiweightMinEfficiency,
+                        latent::variance::kBiweightMaxEfficiency, false, false))
       ->capture_default_str();
   cmd->add_option("--levels", a->levels, "Number of levels J (default ⌊log₂N⌋ − 1)")
       ->check(integer_in(1, 62));

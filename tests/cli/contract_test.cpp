@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
 #include "testing/temp_dir.hpp"
@@ -86,6 +87,31 @@ class CliContract : public ::testing::Test {
                "F: [[0]]\nQc: [[1]]\nH: [[1]]\nR: [[1]]\nP0: [[1]]\ndt: 1\nrate: 2\n");
     write_text(d / "k_two_forms.yaml", "model: \"WN(1)\"\nPhi: [[1]]\n");
     write_text(d / "k_not_map.yaml", "- 1\n- 2\n");
+    write_text(d / "k_q_indef.yaml",
+               "Phi: [[1, 0], [0, 1]]\nQ: [[1e-8, 2], [2, 1e-8]]\nH: [[1, 0]]\nR: [[1]]\n"
+               "P0: [[1, 0], [0, 1]]\n");
+    write_text(d / "k_r_neg.yaml", "Phi: [[1]]\nQ: [[0.5]]\nH: [[1]]\nR: [[-1]]\nP0: [[1]]\n");
+    write_text(d / "k_p0_neg.yaml", "Phi: [[1]]\nQ: [[0.5]]\nH: [[1]]\nR: [[1]]\nP0: [[-1]]\n");
+    write_text(d / "k_qc_indef.yaml",
+               "F: [[0, 1], [0, 0]]\nQc: [[1, 3], [3, 1]]\nH: [[1, 0]]\nR: [[1]]\n"
+               "P0: [[1, 0], [0, 1]]\ndt: 1\n");
+    // ±1e308: squares and differences overflow (row 12).
+    std::string big = "x\n";
+    for (int i = 0; i < 64; ++i) big += (i % 2 ? "1e308\n" : "-1e308\n");
+    write_text(d / "big.csv", big);
+    write_text(d / "binary.csv", std::string("x\n1\n2\0\x01\x02\n3\n", 12));
+    write_text(d / "utf16.csv", std::string("\xff\xfex\0\n\0001\0\n\0", 12));
+    // A .npy header with a negative dimension.
+    std::string npy = std::string("\x93NUMPY\x01\x00", 8);
+    std::string dict = "{'descr': '<f8', 'fortran_order': False, 'shape': (-5,), }";
+    while ((10 + dict.size() + 1) % 64) dict += ' ';
+    dict += '\n';
+    npy += static_cast<char>(dict.size() & 0xff);
+    npy += static_cast<char>(dict.size() >> 8);
+    write_text(d / "neg.npy", npy + dict + std::string(40, '\0'));
+    std::string many = "WN(1)";
+    for (int i = 0; i < 9999; ++i) many += "+GM(beta=1,sigma2_gm=1)";
+    write_text(d / "many.txt", many + "\n");
   }
   static void TearDownTestSuite() {
     delete data_;
@@ -175,6 +201,36 @@ TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
        "expected a start for the same components"},
       {"5", "fit {w.csv} --rate 1 --model WN+RW --start 'WN(1e-4)' -o {new.json}", 2,
        "expected a start for the same components"},
+      // 4. One rule for every method: constant input is bad input, and no file either way.
+      {"4", "fit {const.csv} --rate 1 --model WN --method mle -o {new.json}", 2, "constant series"},
+      {"4", "fit {const.csv} --rate 1 --model WN --method em -o {new.json}", 2, "constant series"},
+      {"4", "fit {const.csv} --rate 1 --model WN -o {new.json}", 2, "constant"},
+      // 6. Robust efficiencies outside the range where the estimator is defined.
+      {"6", "fit {w.csv} --rate 1 --model WN --robust --eff 0.01", 1,
+       "expected a number in [0.05, 0.99]"},
+      {"6", "wv {w.csv} --rate 1 --robust --eff 1e-300", 1, "expected a number in [0.05, 0.99]"},
+      {"6", "wv {w.csv} --rate 1 --robust --eff 1", 1, "expected a number in [0.05, 0.99]"},
+      // 9. Matrices that are not covariances.
+      {"9", "kf --model {k_q_indef.yaml} {w.csv} --rate 1 -o {new.csv}", 2,
+       "Q is not positive semi-definite"},
+      {"9", "kf --model {k_r_neg.yaml} {w.csv} --rate 1 -o {new.csv}", 2,
+       "R is not positive semi-definite"},
+      {"9", "kf --model {k_p0_neg.yaml} {w.csv} --rate 1 -o {new.csv}", 2,
+       "P0 is not positive semi-definite"},
+      {"9", "kf --model {k_qc_indef.yaml} {w.csv} -o {new.csv}", 2, "Qc"},
+      // 12. Values whose squares overflow.
+      {"12", "allan {big.csv} --rate 1 -o {new.json}", 2, "largest"},
+      {"12", "wv {big.csv} --rate 1 -o {new.json}", 2, "largest"},
+      {"12", "wv {big.csv} --rate 1 --robust -o {new.json}", 2, "largest"},
+      {"12", "fit {big.csv} --rate 1 --model WN --method mle -o {new.json}", 2, "largest"},
+      {"12", "fit {big.csv} --rate 1 --model WN -o {new.json}", 2, "largest"},
+      {"13", "info {z.f64} --rate 1 --raw-columns 65536", 2, "z.f64"},
+      // 17. Binary, UTF-16, negative dimensions, huge models: the reason first, briefly.
+      {"17", "info {binary.csv} --rate 1", 2, "binary data"},
+      {"17", "info {utf16.csv} --rate 1", 2, "UTF-16"},
+      {"17", "info {neg.npy} --rate 1", 2, "negative dimension"},
+      {"17", "simulate --model @{many.txt} --n 10 -o {new.csv}", 2, "at most 256 components"},
+      {"17", "fit {w.csv} --rate 1 --model @{many.txt}", 2, "at most 256 components"},
       // 8. kf: one source of truth for the rate.
       {"8", "kf --model {k.yaml} {w.csv} --rate 1000 -o {new.csv}", 2, "conflicts with the rate"},
       {"8", "kf --model {k_rate_neg.yaml} {w.csv} --rate 1 -o {new.csv}", 2,
@@ -349,6 +405,56 @@ TEST_F(CliContract, InterruptDuringWriteLeavesNoTemporary) {
     }
     EXPECT_TRUE(interrupted_mid_write) << strsignal(sig) << ": never caught a write in progress";
   }
+}
+
+// Rows 7, 11, 12, 17: inputs that used to give silently wrong numbers now give the right ones.
+TEST_F(CliContract, FormerlySilentNonsenseNowGivesTheRightNumbers) {
+  TempDir dir;
+  // 7. t_i = 0.01·i + U(−4, 4) ms: the rate is 100 Hz (not 105) and jitter is not a gap.
+  std::string t = "time,x\n";
+  std::uint64_t s = 12345;
+  for (int i = 0; i < 2000; ++i) {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double u = static_cast<double>(s >> 11) / 9007199254740992.0;  // U(0, 1)
+    t += std::to_string(0.01 * i + 0.004 * (2 * u - 1)) + "," + std::to_string(i % 5) + "\n";
+  }
+  write_text(dir / "jitter.csv", t);
+  auto r = run_cli("info " + (dir / "jitter.csv").string() + " --time-column time --json",
+                   scratch_->path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // (N−1)/span with a span of 19.99 s ± 8 ms: 100 Hz within 0.05 %.
+  EXPECT_NEAR(std::stod(r.out.substr(r.out.find("\"rate_hz\":") + 10)), 100.0, 0.05);
+  EXPECT_NE(r.out.find("\"count\": 0"), std::string::npos) << r.out;
+  // 11. An unmodelled mean of 0.5 no longer inflates the MLE's white noise (truth 1e-4; with
+  // N = 20000 the SE of σ̂² is 1e-4·√(2/N) = 1e-6, so 1.1e-4 is 10 SE away, 0.2502 is 1e5 SE).
+  std::string shifted = "x\n";
+  {
+    std::ifstream in(*data_ / "w.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) shifted += std::to_string(std::stod(line) + 0.5) + "\n";
+  }
+  write_text(dir / "shifted.csv", shifted);
+  for (const char* method : {"mle", "em"}) {
+    r = run_cli(
+        "fit " + (dir / "shifted.csv").string() + " --rate 1 --model WN --json --method " + method,
+        scratch_->path());
+    ASSERT_EQ(r.exit_code, 0) << method << ": " << r.err;
+    const auto col = nlohmann::json::parse(r.out)["columns"][0];
+    EXPECT_NEAR(col["parameters"][0]["value"].get<double>(), 1e-4, 1e-5) << method;
+    EXPECT_TRUE(col["mean"]["removed"].get<bool>()) << method;
+    EXPECT_NEAR(col["mean"]["value"].get<double>(), 0.5, 5 * 0.01 / std::sqrt(20000.0)) << method;
+  }
+  // 12. info on ±1e308: finite mean (0) and sd (≈ 1e308), exit 0.
+  r = run_cli("info " + path("big.csv") + " --rate 1 --csv", scratch_->path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("inf"), std::string::npos) << r.out;
+  // 17. CR-only line endings are read as lines.
+  write_text(dir / "cr.csv", "x\r1\r2\r3\r4\r5\r");
+  r = run_cli("info " + (dir / "cr.csv").string() + " --rate 1 --json", scratch_->path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"rows\": 5"), std::string::npos) << r.out;
 }
 
 // -o - prints on standard output and writes no file.
