@@ -265,7 +265,7 @@ void register_fit_command(CLI::App& app) {
   cmd->add_option("--weights", a->weights,
                   "GMWM weighting Ω: diagonal (two-step, diag of the analytic V) | optimal "
                   "(two-step, full V) | bootstrap (two-step, simulated V) | diagonal-eta3 "
-                  "(one-step η₃, as the established implementation) | identity")
+                  "(one-step, diag η/(2ν̂²); not the established implementation's Ω) | identity")
       ->check(CLI::IsMember({"diagonal", "diagonal-eta3", "optimal", "bootstrap", "identity"}))
       ->capture_default_str();
   cmd->add_option("--ci", a->ci, "Intervals: asymptotic | bootstrap | none")

@@ -23,6 +23,8 @@ std::string_view to_string(Weights w) {
       return "diagonal";
     case Weights::diagonal_eta3:
       return "diagonal-eta3";
+    case Weights::diagonal_ci_width:
+      return "diagonal-ci-width";
     case Weights::optimal:
       return "optimal";
     case Weights::bootstrap:
@@ -241,6 +243,9 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
       break;
     case Weights::user:
       omega = 0.5 * (opt.omega + opt.omega.transpose());
+      break;
+    case Weights::diagonal_ci_width:
+      omega = ci_width_weights(wv, first, last);
       break;
     default:
       omega = diagonal_weights(wv, first, last);

@@ -49,6 +49,32 @@ Eigen::MatrixXd diagonal_weights(const variance::WaveletVariance& wv, int first_
   return omega;
 }
 
+Eigen::MatrixXd ci_width_weights(const variance::WaveletVariance& wv, int first_level,
+                                 int last_level) {
+  if (first_level < 1 || last_level > wv.levels() || first_level > last_level) {
+    throw InvalidArgument("ci_width_weights: levels " + std::to_string(first_level) + ".." +
+                          std::to_string(last_level) + " are not within 1.." +
+                          std::to_string(wv.levels()));
+  }
+  if (wv.ci_low.size() < last_level || wv.ci_high.size() < last_level) {
+    throw InvalidArgument(
+        "ci_width_weights: the wavelet variance has no confidence interval at level " +
+        std::to_string(last_level) + "; the interval-width weights need one per level");
+  }
+  const int L = last_level - first_level + 1;
+  Eigen::MatrixXd omega = Eigen::MatrixXd::Zero(L, L);
+  for (int i = 0; i < L; ++i) {
+    const int j = first_level - 1 + i;
+    const double width = wv.ci_high(j) - wv.ci_low(j);
+    if (!(width > 0.0) || !std::isfinite(width)) {
+      throw InvalidArgument("ci_width_weights: the interval at level " + std::to_string(j + 1) +
+                            " has width " + std::to_string(width) + "; expected > 0");
+    }
+    omega(i, i) = 1.0 / (width * width);
+  }
+  return omega;
+}
+
 Eigen::MatrixXd model_wv_covariance(const process::Model& model, int levels, std::int64_t n,
                                     int first_level, int last_level, double efficiency) {
   // variance::wavelet_variance_covariance_model (time domain) was not available when this was

@@ -32,8 +32,13 @@ enum class Weights {
   diagonal,  // two-step: first Ω = diag(1/Var̂(ν̂_j)), Var̂ = 2ν̂²_j/η_j (η₃ d.o.f., MATHS §2.3),
              // then Ω = diag(V(θ̃))⁻¹ with V the analytic covariance of ν̂ at that first fit;
              // /eff when robust
-  diagonal_eta3,  // one-step: the first step of `diagonal` only (the established implementation's
-                  // Ω; for comparisons with it: its weights follow ν̂, which biases the fit)
+  diagonal_eta3,  // one-step: the first step of `diagonal` only, Ω = diag(η_j/(2ν̂²_j)) (·eff when
+                  // robust); its weights follow ν̂, which biases the fit. NOT the established
+                  // implementation's Ω (that is diagonal_ci_width)
+  diagonal_ci_width,  // one-step: Ω = diag(1/(ci_high_j − ci_low_j)²) from the WV's own interval
+                      // (η₃ χ² at wv.alpha, MATHS §2.3; widened by 1/√eff when robust, §2.5):
+                      // the established implementation's Ω (simts 0.2.4, checked against its
+                      // shipped Ω to 1e-12), for comparisons with it; biased as diagonal_eta3
   optimal,  // two-step: Ω = V(θ̃)⁻¹, V the full analytic covariance of ν̂ at the first-step fit θ̃
   bootstrap,  // two-step: Ω = V̂⁻¹, V̂ from B parametric-bootstrap series simulated from θ̃
   identity,   // Ω = I (for comparisons only: levels are then weighted by their magnitude)

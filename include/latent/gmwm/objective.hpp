@@ -26,6 +26,13 @@ double objective(const process::Model& model, std::span<const double> taus,
 Eigen::MatrixXd diagonal_weights(const variance::WaveletVariance& wv, int first_level,
                                  int last_level);
 
+// Ω = diag(1/(ci_high_j − ci_low_j)²): the weights of the established implementation (simts),
+// from the WV's own 1 − wv.alpha interval (MATHS §2.3, robust §2.5); levels as diagonal_weights.
+// For large η_j this is diagonal_weights / (2 z_{1−α/2})², but not at the last levels, where the χ²
+// interval is asymmetric and wide (×0.011 relative to level 1 at level 15 of N = 1e5).
+Eigen::MatrixXd ci_width_weights(const variance::WaveletVariance& wv, int first_level,
+                                 int last_level);
+
 // Analytic covariance of ν̂ under `model` (MATHS §2.4) for a series of length n with `levels`
 // levels, restricted to first_level..last_level and divided by `efficiency` (robust WV, §4.8).
 Eigen::MatrixXd model_wv_covariance(const process::Model& model, int levels, std::int64_t n,
