@@ -1,6 +1,9 @@
 // End-to-end tests of `latent fit` on files written by `latent simulate`.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -86,23 +89,76 @@ TEST_F(FitCli, ComponentOrderDoesNotChangeTheFit) {
   EXPECT_DOUBLE_EQ(ja["objective"].get<double>(), jb["objective"].get<double>());
 }
 
+// `key: value` lines of a flat YAML file.
+std::map<std::string, std::string> yaml_scalars(const std::string& text) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string v = line.substr(colon + 1);
+    v.erase(0, v.find_first_not_of(' '));
+    out[line.substr(0, colon)] = v;
+  }
+  return out;
+}
+
 TEST_F(FitCli, KalibrYamlFromSixAxes) {
-  const std::string g = "'WN(sigma2=7.6e-7)+RW(gamma2=1e-12)'";
-  const std::string a = "'WN(sigma2=6.9e-5)+RW(gamma2=1e-10)'";
-  simulate("--n 65536 --rate 100 --seed 2 --model " + g + " --model " + g + " --model " + g +
-           " --model " + a + " --model " + a + " --model " + a +
+  // Six axes in non-SI units (deg/s, mg), with different noise levels per axis so that the rule
+  // across axes (Kalibr takes one value per sensor: the largest, most conservative) picks the
+  // white noise and the random walk from different axes.
+  const char* names[6] = {"gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z"};
+  const char* models[6] = {
+      "'WN(sigma2=7.6e-5)+RW(gamma2=1e-10)'", "'WN(sigma2=3.0e-4)+RW(gamma2=2e-11)'",
+      "'WN(sigma2=1.0e-4)+RW(gamma2=4e-11)'", "'WN(sigma2=6.9e-3)+RW(gamma2=1e-8)'",
+      "'WN(sigma2=2.0e-3)+RW(gamma2=5e-8)'",  "'WN(sigma2=1.5e-2)+RW(gamma2=2e-9)'"};
+  std::string sim = "--n 65536 --rate 100 --seed 2";
+  for (const char* m : models) sim += std::string(" --model ") + m;
+  simulate(sim +
            " --names gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z "
-           "--units rad/s,rad/s,rad/s,m/s^2,m/s^2,m/s^2 -o " +
+           "--units deg/s,deg/s,deg/s,mg,mg,mg -o " +
            q("imu.csv"));
-  auto r =
-      run_cli("fit " + q("imu.csv") + " --rate 100 --model 'WN+RW' -q --kalibr " + q("imu.yaml"),
-              dir.path());
+  auto r = run_cli(
+      "fit " + q("imu.csv") + " --rate 100 --model 'WN+RW' -q --json --kalibr " + q("imu.yaml"),
+      dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string y = read_file(dir / "imu.yaml");
-  for (const char* key :
-       {"gyroscope_noise_density", "gyroscope_random_walk", "accelerometer_noise_density",
-        "accelerometer_random_walk", "update_rate"})
-    EXPECT_NE(y.find(key), std::string::npos) << key << "\n" << y;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["columns"].size(), 6u);
+  // MATHS §1.4 from the fitted per-sample parameters: noise density σ/√f, random-walk density
+  // γ·√f, in SI units (deg → rad: π/180; mg → m/s²: 9.80665e-3).
+  const double f = 100.0, deg = M_PI / 180.0, mg = 9.80665e-3;
+  double nd[2] = {0, 0}, rw[2] = {0, 0};  // max over the axes of [gyro, accel]
+  for (int c = 0; c < 6; ++c) {
+    const auto& col = j["columns"][static_cast<std::size_t>(c)];
+    ASSERT_EQ(col["column"], names[c]);
+    const int s = c < 3 ? 0 : 1;
+    const double k = s == 0 ? deg : mg;
+    nd[s] = std::max(nd[s], std::sqrt(param(col, "WN.sigma2", "value")) / std::sqrt(f) * k);
+    rw[s] = std::max(rw[s], std::sqrt(param(col, "RW.gamma2", "value")) * std::sqrt(f) * k);
+  }
+  const auto y = yaml_scalars(read_file(dir / "imu.yaml"));
+  const auto value = [&](const std::string& key) -> double {
+    const auto it = y.find(key);
+    if (it == y.end()) {
+      ADD_FAILURE() << "no key " << key;
+      return NAN;
+    }
+    return std::stod(it->second);
+  };
+  // The YAML carries the shortest round-trip form and the JSON 17 digits: 1e-12 relative is
+  // rounding only.
+  EXPECT_NEAR(value("gyroscope_noise_density") / nd[0], 1.0, 1e-12);
+  EXPECT_NEAR(value("gyroscope_random_walk") / rw[0], 1.0, 1e-12);
+  EXPECT_NEAR(value("accelerometer_noise_density") / nd[1], 1.0, 1e-12);
+  EXPECT_NEAR(value("accelerometer_random_walk") / rw[1], 1.0, 1e-12);
+  EXPECT_EQ(value("update_rate"), 100.0);
+  EXPECT_EQ(y.count("rostopic"), 1u);
+  // The fits are near the truth (so the maxima above come from the axes the truth says: gyro_y's
+  // white noise and gyro_x's random walk; acc_z's white noise and acc_y's random walk).
+  EXPECT_NEAR(nd[0] / (std::sqrt(3.0e-4 / f) * deg), 1.0, 0.02);
+  EXPECT_NEAR(nd[1] / (std::sqrt(1.5e-2 / f) * mg), 1.0, 0.02);
 }
 
 TEST_F(FitCli, BadInputFailsCleanly) {

@@ -239,8 +239,18 @@ TEST(GmwmFit, IntervalsOfBoundedQuantitiesStayInTheirDomain) {
 TEST(GmwmFit, UnneededComponentIsReportedAtBound) {
   const auto x = simulate("WN(sigma2=1)", 1 << 14, 51);
   const auto f = latent::gmwm::fit(x, Model::parse("WN+DR+RW"), {}, 1.0);
-  EXPECT_NE(f.status, latent::Status::ok);
+  EXPECT_EQ(f.status, latent::Status::at_bound) << f.message;
   EXPECT_FALSE(f.message.empty());
+  // The data are white noise: WN is estimated inside its domain; the drift and the random walk
+  // are not in the data, and at least one of them is the parameter reported at its bound.
+  int unneeded_at_bound = 0;
+  for (const auto& p : f.parameters) {
+    if (p.name.rfind("WN.", 0) == 0)
+      EXPECT_FALSE(p.at_bound) << p.name;
+    else if (p.at_bound)
+      ++unneeded_at_bound;
+  }
+  EXPECT_GE(unneeded_at_bound, 1) << f.message;
 }
 
 TEST(GmwmFit, BootstrapIsIdenticalForAnyThreadCount) {
