@@ -77,7 +77,8 @@ namespace {
 // were infinite: relative to √(V_jj V_kk) that is ≤ (τ_k + w)/M_k for levels j ≤ k, with w the
 // effective width of γ_{W_jW_k}² (a few correlation times of the increments beyond the filter
 // span τ_j + τ_k, which that count already includes), plus the spectral quadrature's 5e-5 design
-// accuracy (SpectralMatchesTimeDomain above).
+// accuracy (SpectralMatchesTimeDomain above). The bound is asserted where it is < 1 (all levels but
+// the top one).
 struct CrossCase {
   const char* model;
   double corr_samples;  // correlation time of the slowest correlated component, samples
@@ -98,19 +99,29 @@ TEST(GmwmWvCovariance, SpectralAgreesWithVarianceModuleExactForm) {
           [&](std::int64_t h) { return model.increment_autocovariance(h); }, model.increment_mean(),
           J, n);
       double worst = 0;
+      int vacuous = 0;
       for (int j = 0; j < J; ++j) {
         for (int k = j; k < J; ++k) {
           const double tk = std::exp2(k + 1), Mk = static_cast<double>(n) - tk + 1;
           const double scale = std::sqrt(Vt(j, j) * Vt(k, k));
           const double rel = std::abs(Vs(j, k) - Vt(j, k)) / scale;
           const double bound = 5e-5 + (tk + 10 * c.corr_samples) / Mk;
+          // At the top level τ_J ≈ n/2, so M_J ≈ τ_J and the bound is ≥ 1: the large-sample form
+          // is not a finite-sample approximation there, and a bound ≥ 1 could not fail. Those
+          // pairs are counted, not asserted.
+          if (bound >= 1.0) {
+            ++vacuous;
+            continue;
+          }
           worst = std::max(worst, rel / bound);
           EXPECT_LE(rel, bound) << c.model << " n=" << n << " j=" << j + 1 << " k=" << k + 1
                                 << " Vs=" << Vs(j, k) << " Vt=" << Vt(j, k);
         }
       }
-      std::printf("%s n=%lld: worst |Vs-Vt|/bound = %.3g\n", c.model, static_cast<long long>(n),
-                  worst);
+      // Exactly the J pairs (j, J) of the top level are left out.
+      EXPECT_EQ(vacuous, J) << c.model << " n=" << n;
+      std::printf("%s n=%lld: worst |Vs-Vt|/bound = %.3g (%d top-level pairs not asserted)\n",
+                  c.model, static_cast<long long>(n), worst, vacuous);
     }
   }
 }

@@ -418,7 +418,9 @@ TEST(BiasInstability, AllanPlateauInsideTheBand) {
   const double B = 0.01, fc = 0.1, f = 100.0;
   auto bi = make("BI", {B, fc}, f);
   const double plateau = bias_instability_allan_plateau(B);
-  EXPECT_NEAR(plateau, B * B * 2.0 * std::log(2.0) / M_PI, 1e-20);
+  // The published constant, not the formula again: IEEE Std 952 gives the flicker floor of the
+  // Allan deviation as B·√(2 ln 2/π) ≈ 0.6643 B (4 digits: ±5e-5).
+  EXPECT_NEAR(std::sqrt(plateau) / B, 0.6643, 5e-5);
   double admax = 0.0;
   for (double x = 0.1; x <= 50.0; x *= 1.25) {
     const double n = std::round(x / (2 * M_PI * fc) * f);

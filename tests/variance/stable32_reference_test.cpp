@@ -90,9 +90,12 @@ bool known_alpha_difference(const std::string& file, long long af) {
   return file.rfind("Keysight53230A_ti_noise_floor/", 0) == 0 && af == 8192;
 }
 
-void check_intervals(bool known_only) {
-  LATENT_REQUIRE_SHARED_DATA(shared);
-  const auto dir = shared / "stable32";
+// Both checks return the number of rows they compared, so that a misparsed column (every row
+// skipped) cannot pass vacuously. The 18 tables with intervals hold 225 rows, all with an interval
+// (counted from the files with an independent script: 14 × 5 Keysight, 15 + 16 × 5 GPS, 8 × 6
+// phase.dat, 12 pink frequency).
+int check_intervals(const std::filesystem::path& dir, bool known_only) {
+  int compared = 0;
   for (const auto& c : cases(dir)) {
     if (!c.has_ci) continue;
     SCOPED_TRACE(c.result_file);
@@ -102,21 +105,23 @@ void check_intervals(bool known_only) {
       if (row.min_sigma <= 0) continue;
       if (known_edf_difference(c.result_file, row.af) != known_only) continue;
       const auto res = run(c, data, {row.af}, row.alpha, true);
-      ASSERT_EQ(res.m.size(), 1u);
+      EXPECT_EQ(res.m.size(), 1u);
+      if (res.m.size() != 1u) continue;
       EXPECT_NEAR(res.dev_low[0] / row.min_sigma, 1.0, 1e-3)
           << "AF " << row.af << " alpha " << row.alpha << " edf " << res.edf[0];
       EXPECT_NEAR(res.dev_high[0] / row.max_sigma, 1.0, 1e-3)
           << "AF " << row.af << " alpha " << row.alpha << " edf " << res.edf[0];
+      ++compared;
     }
   }
+  return compared;
 }
 
 // Identified α must equal Stable32's on every table with intervals (the α of tables printed
 // without intervals is not what Stable32 used for anything; not compared), and the intervals
 // agree at 1e-2.
-void check_identification(bool known_only) {
-  LATENT_REQUIRE_SHARED_DATA(shared);
-  const auto dir = shared / "stable32";
+int check_identification(const std::filesystem::path& dir, bool known_only) {
+  int compared = 0;
   for (const auto& c : cases(dir)) {
     if (!c.has_ci) continue;
     SCOPED_TRACE(c.result_file);
@@ -128,11 +133,13 @@ void check_identification(bool known_only) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (known_alpha_difference(c.result_file, rows[i].af) != known_only) continue;
       EXPECT_EQ(res.alpha[i], rows[i].alpha) << "AF " << rows[i].af;
+      ++compared;
       if (rows[i].min_sigma <= 0) continue;
       EXPECT_NEAR(res.dev_low[i] / rows[i].min_sigma, 1.0, 1e-2) << "AF " << rows[i].af;
       EXPECT_NEAR(res.dev_high[i] / rows[i].max_sigma, 1.0, 1e-2) << "AF " << rows[i].af;
     }
   }
+  return compared;
 }
 
 }  // namespace
@@ -162,9 +169,22 @@ TEST(Stable32Reference, DeviationsAndCounts) {
   RecordProperty("rows", n_rows);
 }
 
-TEST(Stable32Reference, IntervalsWithStable32Alpha) { check_intervals(false); }
-TEST(Stable32Reference, DISABLED_IntervalsKnownDifference) { check_intervals(true); }
-TEST(Stable32Reference, AutomaticNoiseIdentification) { check_identification(false); }
+// 225 rows with intervals: 224 compared with Stable32's α, 1 excluded (tic_ohdev AF 8192); with
+// automatic identification 220 compared, 5 excluded (Keysight AF 8192 of the 5 tables with
+// intervals). Six rows excluded in all, each explained above known_edf_difference.
+TEST(Stable32Reference, IntervalsWithStable32Alpha) {
+  LATENT_REQUIRE_SHARED_DATA(shared);
+  EXPECT_EQ(check_intervals(shared / "stable32", false), 224);
+}
+TEST(Stable32Reference, DISABLED_IntervalsKnownDifference) {
+  LATENT_REQUIRE_SHARED_DATA(shared);
+  EXPECT_EQ(check_intervals(shared / "stable32", true), 1);
+}
+TEST(Stable32Reference, AutomaticNoiseIdentification) {
+  LATENT_REQUIRE_SHARED_DATA(shared);
+  EXPECT_EQ(check_identification(shared / "stable32", false), 220);
+}
 TEST(Stable32Reference, DISABLED_AutomaticNoiseIdentificationKnownDifference) {
-  check_identification(true);
+  LATENT_REQUIRE_SHARED_DATA(shared);
+  EXPECT_EQ(check_identification(shared / "stable32", true), 5);
 }

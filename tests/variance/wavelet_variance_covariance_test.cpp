@@ -36,6 +36,35 @@ TEST(WaveletVarianceCovariance, DriftMeanTermAndRandomWalkSupport) {
   const auto b = lv::wavelet_variance_covariance_model(
       [](std::int64_t h) { return h == 0 ? 1e-2 : 0.0; }, 0.05, 6, 1000);
   for (int j = 0; j < 6; ++j) EXPECT_GT(b(j, j), a(j, j));
+  // The size of the mean term on the diagonal, derived here: level j's coefficient is
+  // W_t = Σ_l a_l X_{t−l}, a_l = +1/τ (l < τ/2), −1/τ (τ/2 ≤ l < τ); as Σ a_l = 0 it is
+  // Σ_i g_i ΔX_{t−i} with g_i = Σ_{l≤i} a_l, so E[W] = μ_j = ω Σ g_i (= ωτ/4) and, for white
+  // increments of variance γ², γ_W(h) = γ² Σ_i g_i g_{i+|h|}. Isserlis: Cov(W_s², W_t²) =
+  // 2γ_W(s−t)² + 4μ_j²γ_W(s−t), so the drift adds (4μ_j²/M²) Σ_{|h|<M} (M − |h|) γ_W(h) to
+  // Var(ν̂_j), M = n − τ + 1.
+  const double g2 = 1e-2, omega = 0.05;
+  const std::int64_t n = 1000;
+  for (int j = 1; j <= 6; ++j) {
+    const int tau = 1 << j;
+    std::vector<double> g(static_cast<std::size_t>(tau - 1));
+    double acc_a = 0, mu = 0;
+    for (int i = 0; i < tau - 1; ++i) {
+      acc_a += (i < tau / 2 ? 1.0 : -1.0) / tau;
+      g[static_cast<std::size_t>(i)] = acc_a;
+      mu += omega * acc_a;
+    }
+    EXPECT_NEAR(mu, omega * tau / 4.0, 1e-15);
+    const double M = static_cast<double>(n - tau + 1);
+    double sum = 0;
+    for (int h = -(tau - 2); h <= tau - 2; ++h) {
+      double gw = 0;
+      for (int i = 0; i + std::abs(h) < tau - 1; ++i)
+        gw += g[static_cast<std::size_t>(i)] * g[static_cast<std::size_t>(i + std::abs(h))];
+      sum += (M - std::abs(h)) * g2 * gw;
+    }
+    const double mean_term = 4 * mu * mu / (M * M) * sum;
+    EXPECT_NEAR((b(j - 1, j - 1) - a(j - 1, j - 1)) / mean_term, 1.0, 1e-10) << "level " << j;
+  }
   EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(a).info(), Eigen::Success);
   EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(b).info(), Eigen::Success);
 }
