@@ -3,6 +3,7 @@
 // and where a published number exists they must agree with it.
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -12,6 +13,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "latent/gmwm/fit.hpp"
+#include "latent/gmwm/objective.hpp"
+#include "latent/io/series_reader.hpp"
+#include "latent/process/model.hpp"
 #include "testing/shared_data.hpp"
 #include "testing/temp_dir.hpp"
 
@@ -33,12 +38,6 @@ const json& param(const json& col, const std::string& name) {
   ADD_FAILURE() << "no parameter " << name;
   static const json none = json::object();
   return none;
-}
-
-bool inside(const json& p, double v) {
-  return p.contains("ci_low") && p.contains("ci_high") && p["ci_low"].is_number() &&
-         p["ci_high"].is_number() && p["ci_low"].get<double>() <= v &&
-         v <= p["ci_high"].get<double>();
 }
 
 void expect_finite_intervals(const json& col) {
@@ -129,36 +128,23 @@ TEST(RealData, AdisAccelsConverge) {
   }
 }
 
-TEST(RealData, MtigRobustMatchesTheCourseAndClassicalIsPulledByOutliers) {
+TEST(RealData, MtigClassicalFastNoiseIsPulledByOutliers) {
+  // Through the CLI. No published number is compared here (the course comparison, with the course's
+  // Ω, is MtigCourseOmegaFastAr1MatchesTheCourseSlowAr1DoesNot below): the outliers pull the
+  // classical fast-noise variance up, so its interval lies entirely above the robust one — with
+  // the one-step η₃ diagonal Ω (--weights diagonal-eta3) at the course's effective eff 0.73, and
+  // with latent's default (two-step) diagonal Ω, robust at the correct eff 0.6.
   LATENT_REQUIRE_SHARED_DATA(shared);
   TempDir dir;
   const std::string file =
       "'" + (shared / "imu/mtig_contaminated/mtig_cont_imu1_gyroX_100Hz.csv.gz").string() +
       "' --rate 100 --model '2*AR1'";
-  // Compared with the course's published fits, latent runs the course's estimator: its one-step η₃
-  // diagonal Ω (--weights diagonal-eta3). The course's package requests eff 0.6 but its biweight
-  // constant corresponds to ≈ 0.73 (MATHS §9), so the comparable run is --eff 0.73. Published
-  // robust fast AR1: φ 0.1382817, σ² 2.199745e-05.
-  const std::string course_omega = " --weights diagonal-eta3";
-  const auto rob = fit_json(file + course_omega + " --robust --eff 0.73", dir)["columns"][0];
-  EXPECT_EQ(rob["status"], "ok") << rob["message"];
-  expect_finite_intervals(rob);
-  EXPECT_TRUE(inside(param(rob, "AR1[1].phi"), 0.1382817)) << param(rob, "AR1[1].phi");
-  EXPECT_TRUE(inside(param(rob, "AR1[1].sigma2"), 2.199745e-05)) << param(rob, "AR1[1].sigma2");
-
-  // Classical: published fast AR1 σ² 3.154224e-05 (the published φ 0.016 and the slow AR1 are NOT
-  // inside our intervals: documented in docs/validation.md, not asserted).
-  const auto cls = fit_json(file + course_omega, dir)["columns"][0];
-  EXPECT_EQ(cls["status"], "ok") << cls["message"];
-  expect_finite_intervals(cls);
-  EXPECT_TRUE(inside(param(cls, "AR1[1].sigma2"), 3.154224e-05)) << param(cls, "AR1[1].sigma2");
-
-  // The outliers pull the classical fast-noise variance up: its interval lies entirely above the
-  // robust one, with the course's Ω and with latent's default (two-step) diagonal Ω, robust at the
-  // correct eff 0.6.
+  const std::string eta3 = " --weights diagonal-eta3";
+  const auto rob = fit_json(file + eta3 + " --robust --eff 0.73", dir)["columns"][0];
+  const auto cls = fit_json(file + eta3, dir)["columns"][0];
   const auto cls2 = fit_json(file, dir)["columns"][0];
   const auto rob06 = fit_json(file + " --robust --eff 0.6", dir)["columns"][0];
-  for (const json* r : {&cls2, &rob06}) {
+  for (const json* r : {&rob, &cls, &cls2, &rob06}) {
     EXPECT_EQ((*r)["status"], "ok") << (*r)["message"];
     expect_finite_intervals(*r);
   }
@@ -166,6 +152,82 @@ TEST(RealData, MtigRobustMatchesTheCourseAndClassicalIsPulledByOutliers) {
             param(rob, "AR1[1].sigma2")["ci_high"].get<double>());
   EXPECT_GT(param(cls2, "AR1[1].sigma2")["ci_low"].get<double>(),
             param(rob06, "AR1[1].sigma2")["ci_high"].get<double>());
+}
+
+// The course's estimator: the established implementation's Ω, one-step diag(1/(CI width)²)
+// (Weights::diagonal_ci_width, checked against simts' shipped Ω in gmwm_reference_test), its
+// ⌊log₂N⌋ = 18 levels (ours: 17 by default, MATHS §2.2/§9) and, robust, the eff ≈ 0.73 its
+// biweight constant delivers when 0.6 is requested (MATHS §9). Run through the library: the CLI
+// has no --weights value for this Ω yet.
+latent::gmwm::Fit mtig_course_fit(const std::filesystem::path& file, bool robust) {
+  latent::io::SeriesReadOptions ro;
+  ro.rate_hz = 100.0;
+  const auto series = latent::io::read_series(file, ro);
+  EXPECT_EQ(series.size(), 1u);
+  latent::gmwm::Options opt;
+  opt.weights = latent::gmwm::Weights::diagonal_ci_width;
+  opt.levels = 18;
+  opt.robust = robust;
+  opt.efficiency = 0.73;
+  opt.threads = 1;
+  return latent::gmwm::fit(series.at(0).view(), latent::process::Model::parse("2*AR1"), opt);
+}
+
+// The criterion of a fit (its ν̂ and Ω) at other parameter values (fast AR1 first, as in the fit).
+double objective_at(const latent::gmwm::Fit& f, const Eigen::Vector4d& theta) {
+  const int L = f.last_level - f.first_level + 1;
+  std::vector<double> taus(static_cast<std::size_t>(L));
+  Eigen::VectorXd nu(L);
+  for (int i = 0; i < L; ++i) {
+    taus[static_cast<std::size_t>(i)] = f.wv.scales(f.first_level - 1 + i);
+    nu(i) = f.wv.variance(f.first_level - 1 + i);
+  }
+  auto m = latent::process::Model::parse("2*AR1");
+  m.set_values(theta);
+  return latent::gmwm::objective(m, taus, nu, f.omega);
+}
+
+TEST(RealData, MtigCourseOmegaFastAr1MatchesTheCourseSlowAr1DoesNot) {
+  // Published course fits (../shared/data/README.md), fast AR1 then slow AR1 (φ, σ²):
+  //   robust    0.1382817, 2.199745e-05; 0.9946183, 1.214890e-09
+  //   classical 0.01607737, 3.154224e-05; 0.9939795, 1.176002e-09
+  // Asserted: with the course's Ω, (1) the published robust fast AR1 (φ and σ²) and the published
+  // classical fast σ² are inside our 95 % intervals; (2) on the course's own criterion (its Ω, and
+  // the same ν̂: classical to 1e-10, robust up to the constant's 0.73 vs ≈ 0.727) our estimate has
+  // a lower objective than the published one, so where they differ it is not our optimiser.
+  // NOT asserted (they disagree, docs/validation.md): the slow AR1 of both fits — ours φ 0.9964
+  // (0.9951, 0.9974), σ² 7.3e-10 (4.8, 11.0)e-10 robust; φ 0.9966 (0.9955, 0.9975), σ² 6.1e-10
+  // (4.1, 9.0)e-10 classical: published φ below and σ² above our intervals — and the classical
+  // fast φ (ours 0.0032 (0.0003, 0.0061) vs 0.016). The published fits' objective on the course's
+  // criterion is 5.41 (robust) and 4.27 (classical) against our 4.98 and 0.207: the published
+  // numbers are not the minimum of the criterion they state; not resolved.
+  LATENT_REQUIRE_SHARED_DATA(shared);
+  const auto file = shared / "imu/mtig_contaminated/mtig_cont_imu1_gyroX_100Hz.csv.gz";
+  const auto rob = mtig_course_fit(file, true);
+  const auto cls = mtig_course_fit(file, false);
+  const Eigen::Vector4d pub_rob(0.1382817, 2.199745e-05, 0.9946183, 1.214890e-09);
+  const Eigen::Vector4d pub_cls(0.01607737, 3.154224e-05, 0.9939795, 1.176002e-09);
+  for (const auto* f : {&rob, &cls}) {
+    ASSERT_EQ(f->status, latent::Status::ok) << f->message;
+    ASSERT_EQ(f->parameters.size(), 4u);
+    EXPECT_EQ(f->parameters[0].name, "AR1[1].phi");  // the fast one first (φ descending last)
+    for (const auto& p : f->parameters) {
+      EXPECT_TRUE(std::isfinite(p.ci_low) && std::isfinite(p.ci_high)) << p.name;
+      std::cout << (f == &rob ? "robust " : "classical ") << p.name << " " << p.value << " ("
+                << p.ci_low << ", " << p.ci_high << ")\n";
+    }
+  }
+  const auto in = [](const latent::gmwm::ParameterEstimate& p, double v) {
+    return p.ci_low <= v && v <= p.ci_high;
+  };
+  EXPECT_TRUE(in(rob.parameters[0], pub_rob(0))) << rob.parameters[0].value;
+  EXPECT_TRUE(in(rob.parameters[1], pub_rob(1))) << rob.parameters[1].value;
+  EXPECT_TRUE(in(cls.parameters[1], pub_cls(1))) << cls.parameters[1].value;
+  const double f_rob = objective_at(rob, pub_rob), f_cls = objective_at(cls, pub_cls);
+  std::cout << "objective ours vs published: robust " << rob.objective << " vs " << f_rob
+            << ", classical " << cls.objective << " vs " << f_cls << "\n";
+  EXPECT_LT(rob.objective, f_rob);
+  EXPECT_LT(cls.objective, f_cls);
 }
 
 }  // namespace
