@@ -79,7 +79,11 @@ Eigen::MatrixXd model_wv_covariance(const process::Model& model, int levels, std
                                     int first_level, int last_level, double efficiency) {
   // variance::wavelet_variance_covariance_model (time domain) was not available when this was
   // written; the spectral form below is O(J³) whatever N (wv_covariance.hpp).
-  const Eigen::MatrixXd V = wv_covariance_spectral(model, levels, n);
+  Eigen::MatrixXd V = wv_covariance_spectral(model, levels, n);
+  // The fourth-cumulant (non-Gaussian) term of a QN component (wv_covariance.hpp). It is derived
+  // for the classical estimator ν̂ = mean of W²; the robust WV's V/eff is a Gaussian-efficiency
+  // approximation, which the term does not refine, so it is left out there.
+  if (efficiency == 1.0) V += wv_covariance_fourth_cumulant(model, levels, n);
   const int L = last_level - first_level + 1;
   Eigen::MatrixXd sub = V.block(first_level - 1, first_level - 1, L, L) / efficiency;
   return 0.5 * (sub + sub.transpose());

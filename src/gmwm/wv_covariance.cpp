@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "latent/core/error.hpp"
 
@@ -219,6 +220,30 @@ Eigen::MatrixXd wv_covariance_spectral(const process::Model& model, int levels, 
     }
   }
   return V;
+}
+
+Eigen::MatrixXd wv_covariance_fourth_cumulant(const process::Model& model, int levels,
+                                              std::int64_t n) {
+  const int J = levels;
+  std::vector<double> taus(static_cast<std::size_t>(J));  // τ_j = 2^j samples
+  Eigen::VectorXd M(J);
+  for (int j = 0; j < J; ++j) {
+    taus[static_cast<std::size_t>(j)] = std::exp2(j + 1);
+    M(j) = static_cast<double>(n) - taus[static_cast<std::size_t>(j)] + 1;
+  }
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(J, J);
+  for (std::size_t c = 0; c < model.size(); ++c) {
+    if (model[c].code() != "QN") continue;
+    // ν_j^QN = Q² Σ_l b²_{j,l}: the component's own theoretical WV (6Q²/τ², MATHS §1.1).
+    Eigen::VectorXd nu(J);
+    for (int j = 0; j < J; ++j)
+      nu(j) = model[c].wavelet_variance(taus[static_cast<std::size_t>(j)]);
+    constexpr double kExcessKurtosisUniform = -6.0 / 5.0;
+    for (int j = 0; j < J; ++j)
+      for (int k = 0; k < J; ++k)
+        C(j, k) += kExcessKurtosisUniform * nu(j) * nu(k) / std::max(M(j), M(k));
+  }
+  return C;
 }
 
 }  // namespace latent::gmwm

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "latent/gmwm/objective.hpp"
 #include "latent/gmwm/wv_covariance.hpp"
 #include "latent/process/model.hpp"
 #include "latent/variance/wavelet_variance.hpp"
@@ -124,6 +125,49 @@ TEST(GmwmWvCovariance, SpectralAgreesWithVarianceModuleExactForm) {
                   c.model, static_cast<long long>(n), worst, vacuous);
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Quantisation noise is uniform (MATHS §1), not Gaussian: the Gaussian form of Var(ν̂) overstates
+// it where QN dominates; model_wv_covariance adds the fourth-cumulant term (wv_covariance.hpp).
+// Checked against the variance of ν̂ over R simulated QN series. The sample variance of R values
+// with kurtosis κ has Var(s²)/σ⁴ ≈ (κ − 1)/(R − 1); ν̂_j is a mean of M ≫ 1 squared coefficients,
+// so κ ≈ 3 and the relative SE is √(2/(R − 1)) = 3.2 % at R = 2000. Three levels, two-sided,
+// 0.1 % family-wise (Bonferroni): |ratio − 1| ≤ Φ⁻¹(1 − 0.001/6)·√(2/(R − 1)) = 3.59 · 3.2 % =
+// 11.4 %, plus the large-sample form's own (τ + 2)/M < 0.5 %. The Gaussian form alone is 8.75/6.05
+// = 1.45× the truth at level 1 (MATHS §2.4 sums for the filter (½, −1, ½) on e: Σγ² = 4.375 Q⁴,
+// (Σb²)² = 2.25 Q⁴), so it must fail the same band.
+TEST(GmwmWvCovariance, QuantisationNoiseFourthCumulant) {
+  const int R = 2000, J = 3;
+  const std::int64_t n = 2048;
+  const auto model = latent::process::Model::parse("QN(q2=1)");
+  Eigen::MatrixXd nu(R, J);
+  std::vector<double> x(static_cast<std::size_t>(n));
+  latent::variance::WaveletVarianceOptions o;
+  o.levels = J;
+  for (int r = 0; r < R; ++r) {
+    model.simulate(5000 + static_cast<std::uint64_t>(r), x);
+    nu.row(r) = latent::variance::wavelet_variance(x, o).variance.transpose();
+  }
+  const Eigen::RowVectorXd mean = nu.colwise().mean();
+  const Eigen::MatrixXd V = latent::gmwm::model_wv_covariance(model, J, n, 1, J);
+  const Eigen::MatrixXd Vg = latent::gmwm::wv_covariance_spectral(model, J, n);
+  const double band = 3.59 * std::sqrt(2.0 / (R - 1)) + 0.005;
+  for (int j = 0; j < J; ++j) {
+    const double var = (nu.col(j).array() - mean(j)).square().sum() / (R - 1);
+    EXPECT_NEAR(var / V(j, j), 1.0, band) << "level " << j + 1;
+    std::printf("level %d: Var(nu) empirical %.4g, with cumulant %.4g, Gaussian only %.4g\n", j + 1,
+                var, V(j, j), Vg(j, j));
+    if (j == 0) {
+      EXPECT_GT(Vg(j, j) / var, 1.0 + band);  // the Gaussian form alone fails
+    }
+  }
+  // Robust WV (efficiency < 1): the term is not applied (V/eff as before).
+  const Eigen::MatrixXd Vr = latent::gmwm::model_wv_covariance(model, J, n, 1, J, 0.5);
+  EXPECT_NEAR(Vr(0, 0) / (Vg(0, 0) / 0.5), 1.0, 1e-12);
 }
 
 }  // namespace

@@ -35,6 +35,8 @@ Eigen::MatrixXd ci_width_weights(const variance::WaveletVariance& wv, int first_
 
 // Analytic covariance of ν̂ under `model` (MATHS §2.4) for a series of length n with `levels`
 // levels, restricted to first_level..last_level and divided by `efficiency` (robust WV, §4.8).
+// Classical (efficiency 1): Gaussian part plus the fourth-cumulant term of a QN component
+// (wv_covariance_fourth_cumulant); robust: the Gaussian part / efficiency.
 Eigen::MatrixXd model_wv_covariance(const process::Model& model, int levels, std::int64_t n,
                                     int first_level, int last_level, double efficiency = 1.0);
 

@@ -24,7 +24,19 @@ namespace latent::gmwm {
 // a truncated sum of their increment autocovariance).
 double increment_spectrum(const process::Model& model, double f);
 
-// J × J covariance of ν̂ for levels 1..levels and series length n.
+// J × J covariance of ν̂ for levels 1..levels and series length n, for a Gaussian process.
 Eigen::MatrixXd wv_covariance_spectral(const process::Model& model, int levels, std::int64_t n);
+
+// The non-Gaussian part of Cov(ν̂_j, ν̂_k): the fourth-cumulant term of Cov(W², W²) that the
+// Gaussian (Isserlis) form omits. Only QN has non-Gaussian innovations in the catalogue: X_t =
+// e_{t+1} − e_t with e = √12·Q·(U − ½), U uniform (MATHS §1), so κ₄(e) = −6/5 Q⁴. For a level-j
+// coefficient W_{j,t} = Σ_l b_{j,l} e_{t−l} of that component, Σ_l b²_{j,l} = ν_j^QN/Q², and
+//   Cov_κ(ν̂_j, ν̂_k) = κ₄/(M_j M_k) Σ_i (Σ_s b²_{j,s−i})(Σ_t b²_{k,t−i})
+//                    ≈ −6/5 · ν_j^QN ν_k^QN / max(M_j, M_k)
+// (large-sample form, as the Gaussian part). It is negative: uniform noise has lighter tails, so a
+// purely Gaussian V overstates Var(ν̂) where QN dominates (by 8.75/6.05 at level 1 for QN alone:
+// SEs 1.2× too large; Monte Carlo in docs/validation.md). Zero without a QN component.
+Eigen::MatrixXd wv_covariance_fourth_cumulant(const process::Model& model, int levels,
+                                              std::int64_t n);
 
 }  // namespace latent::gmwm
