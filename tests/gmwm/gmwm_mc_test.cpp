@@ -1,18 +1,32 @@
 // Monte Carlo validation of GMWM (issue 3): bias, RMSE and 95 % coverage on the issue's four models
 // at N = 1e5 with R = 200 replicates each (fixed seeds: 1000·case + r, the same series for every
 // method of a case):
-//  - asymptotic (sandwich) intervals with the diagonal and optimal Ω (one test), the one-step η₃
-//    diagonal Ω of the established implementation reported alongside, not asserted;
+//  - asymptotic (sandwich) intervals with the diagonal and optimal Ω (one test), the one-step
+//    diagonal Ω of the established implementation (diag 1/(CI width)², Weights::diagonal_ci_width)
+//    and the one-step η₃ diagonal Ω (Weights::diagonal_eta3) reported alongside, not asserted;
 //  - per model (one test each): bootstrap Ω (B = 99) with asymptotic intervals, and parametric-
 //    bootstrap intervals (basic bootstrap, B = 99) with each Ω choice (diagonal, optimal,
 //    bootstrap).
 // Set LATENT_GMWM_MC_TABLE=<prefix> to also write the markdown tables used in docs/validation.md
 // (<prefix>.<test name>.md, one file per test so that parallel ctest runs do not interleave).
 //
-// Coverage band: with R replicates and true coverage 0.95 the count is Binomial(R, 0.95). Every
-// asserted (model, parameter, Ω, interval) cell — kCells of them over this file — is checked one-
-// sided against 0.95 − z √(0.95·0.05/R), z = Φ⁻¹(1 − 0.01/kCells) (Bonferroni, 1 % family-wise
-// false-alarm rate): z = 3.69, band [0.893, 1] at R = 200.
+// Two checks per asserted (model, parameter, Ω, interval) cell — kCells = 90 cells, 2·kCells =
+// 180 checks over this file — each at level α' = 0.01/180 (Bonferroni: 1 % family-wise
+// false-alarm rate), each two-sided with α'/2 per tail:
+//  1. Coverage. With R replicates and true coverage 0.95 the count of covering intervals is
+//     Binomial(R, 0.95) (exact, no normal approximation): accept a count k unless P(X ≤ k) < α'/2
+//     or P(X ≥ k) < α'/2. At R = 200: accept 179..200, i.e. coverage [0.895, 1]. The upper tail
+//     cannot reject at this R (P(X = 200) = 0.95²⁰⁰ = 3.5e-5 > α'/2 = 2.8e-5): over-wide
+//     intervals are caught by check 2, not by coverage.
+//  2. Mean SE / SD. The SD of the R estimates is itself random: for a sample variance s²,
+//     Var(s²) ≈ σ⁴ (κ − 1)/(R − 1) (κ the kurtosis), so by the delta method
+//     Var(log s) ≈ (κ − 1)/(4(R − 1)), which is 1/(2(R − 1)) for Gaussian estimates (relative SE
+//     1/√(2(R − 1)) = 5.0 % at R = 200); κ is estimated from the same R estimates. The mean SE has
+//     relative variance CV²(SE)/n (its own replicate spread). Ignoring the (positive) correlation
+//     of the two, |log(mean SE / SD)| ≤ z √((κ − 1)/(4(R − 1)) + CV²/n), z = Φ⁻¹(1 − α'/2) = 4.03.
+// Our goal for coverage is ±2 pp of nominal; the tables give each cell's coverage against it
+// ("goal" column: in, or the signed distance outside [0.93, 0.97]); the Monte Carlo SE of a
+// coverage at R = 200 is √(0.95·0.05/200) = 1.5 pp, so the goal is not resolved cell by cell.
 #include <iostream>
 
 #include <gtest/gtest.h>
@@ -43,6 +57,9 @@ struct Cell {
   double bias = 0, rmse = 0, sd = 0, coverage = 0;
   double mean_se = 0;   // mean reported standard error (asymptotic, or bootstrap SD)
   double miss_low = 0;  // fraction of replicates whose interval lies entirely below the truth
+  double se_cv = 0;     // coefficient of variation of the reported SEs over the replicates
+  double kurtosis = 3;  // of the estimates (3 for Gaussian)
+  int covered = 0, n_se = 0;
 
   int used = 0;
 };
@@ -106,7 +123,7 @@ McResult run(const std::string& truth_text, const std::string& model_text, std::
     Cell c;
     c.name = names[static_cast<std::size_t>(i)];
     c.truth = theta0(i);
-    double s = 0, s2 = 0, cov = 0, sum_se = 0, below = 0;
+    double s = 0, s2 = 0, cov = 0, sum_se = 0, sum_se2 = 0, below = 0;
     int n_se = 0;
     for (int r = 0; r < R; ++r) {
       if (!ok[static_cast<std::size_t>(r)]) continue;
@@ -118,6 +135,7 @@ McResult run(const std::string& truth_text, const std::string& model_text, std::
       // A one-sided interval (collapsed drift) has no SE: the mean is over finite SEs.
       if (std::isfinite(se[static_cast<std::size_t>(r)](i))) {
         sum_se += se[static_cast<std::size_t>(r)](i);
+        sum_se2 += se[static_cast<std::size_t>(r)](i) * se[static_cast<std::size_t>(r)](i);
         ++n_se;
       }
       below += hi[static_cast<std::size_t>(r)](i) < theta0(i);
@@ -129,12 +147,66 @@ McResult run(const std::string& truth_text, const std::string& model_text, std::
     c.rmse = std::sqrt(s2 / c.used);
     c.sd = std::sqrt(std::max(s2 / c.used - c.bias * c.bias, 0.0));
     c.coverage = cov / c.used;
+    c.covered = static_cast<int>(cov);
+    c.n_se = n_se;
+    if (n_se > 1) {
+      const double var_se = std::max(sum_se2 / n_se - c.mean_se * c.mean_se, 0.0);
+      c.se_cv = std::sqrt(var_se) / c.mean_se;
+    }
+    double m4 = 0, m2 = 0;
+    const double mean_d = c.bias;
+    for (int r = 0; r < R; ++r) {
+      if (!ok[static_cast<std::size_t>(r)]) continue;
+      const double d = est[static_cast<std::size_t>(r)](i) - theta0(i) - mean_d;
+      m2 += d * d;
+      m4 += d * d * d * d;
+    }
+    if (m2 > 0) c.kurtosis = m4 / c.used / ((m2 / c.used) * (m2 / c.used));
     out.cells.push_back(c);
   }
   for (char o : ok) out.failed += !o;
   for (char b : basin_miss) out.basin_misses += b;
   for (const auto& st : status) ++out.statuses[st];
   return out;
+}
+
+// α'/2 of the header comment: 1 % family-wise over 2 checks of 90 cells, two-sided (checked
+// against kCells below).
+constexpr double kAlphaTail = 0.01 / (2 * 90) / 2;
+
+// log P(X = k), X ~ Binomial(n, p).
+double log_binom_pmf(int k, int n, double p) {
+  return std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) + k * std::log(p) +
+         (n - k) * std::log1p(-p);
+}
+
+// Exact two-sided binomial acceptance of `covered` of `n` at nominal 0.95 (header comment, 1).
+bool coverage_accepted(int covered, int n) {
+  double lower = 0, upper = 0;  // P(X ≤ covered), P(X ≥ covered)
+  for (int k = 0; k <= n; ++k) {
+    const double pk = std::exp(log_binom_pmf(k, n, 0.95));
+    if (k <= covered) lower += pk;
+    if (k >= covered) upper += pk;
+  }
+  return lower >= kAlphaTail && upper >= kAlphaTail;
+}
+
+// Acceptance half-width of |log(mean SE / SD)| (header comment, 2).
+double se_sd_half_width(const Cell& c) {
+  const double z = latent::normal_quantile(1 - kAlphaTail);
+  const double var_log_sd = (c.kurtosis - 1) / (4.0 * (c.used - 1));
+  const double var_log_se = c.n_se > 0 ? c.se_cv * c.se_cv / c.n_se : 0.0;
+  return z * std::sqrt(var_log_sd + var_log_se);
+}
+
+// Both checks of one asserted cell; `what` names it in a failure.
+void expect_cell(const Cell& c, const std::string& what) {
+  EXPECT_TRUE(coverage_accepted(c.covered, c.used))
+      << what << " " << c.name << ": coverage " << c.covered << "/" << c.used;
+  const double half = se_sd_half_width(c);
+  EXPECT_LE(std::abs(std::log(c.mean_se / c.sd)), half)
+      << what << " " << c.name << ": mean SE " << c.mean_se << ", SD " << c.sd << ", ratio "
+      << c.mean_se / c.sd << ", band [" << std::exp(-half) << ", " << std::exp(half) << "]";
 }
 
 std::string fmt(double v) {
@@ -149,13 +221,19 @@ void append_table(std::ostringstream& md, const std::string& title, const McResu
   md << "\n**" << title << "**, Ω = " << omega << ", R = " << R << " (" << a.failed
      << " replicates with a non-finite interval; statuses:";
   for (const auto& [k, v] : a.statuses) md << " " << k << " " << v;
-  md << ")\n\n| parameter | truth | bias | SD | mean SE | RMSE | coverage 95 % | interval below "
-        "truth |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
+  md << ")\n\n| parameter | truth | bias | SD | mean SE | SE/SD [band] | RMSE | coverage 95 % | "
+        "goal ±2 pp | interval below truth |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : a.cells) {
+    const double half = se_sd_half_width(c);
+    const double goal = c.coverage < 0.93   ? c.coverage - 0.93
+                        : c.coverage > 0.97 ? c.coverage - 0.97
+                                            : 0.0;
     md << "| " << c.name << " | " << fmt(c.truth) << " | " << fmt(c.bias) << " | " << fmt(c.sd)
-       << " | " << fmt(c.mean_se) << " | " << fmt(c.rmse) << " | " << fmt(c.coverage) << " | "
-       << fmt(c.miss_low) << " |\n";
+       << " | " << fmt(c.mean_se) << " | " << fmt(c.mean_se / c.sd) << " [" << fmt(std::exp(-half))
+       << ", " << fmt(std::exp(half)) << "] | " << fmt(c.rmse) << " | " << fmt(c.coverage) << " | "
+       << (goal == 0.0 ? std::string("in") : (goal > 0 ? "+" : "") + fmt(100 * goal) + " pp")
+       << " | " << fmt(c.miss_low) << " |\n";
   }
 }
 
@@ -178,9 +256,8 @@ constexpr std::int64_t kN = 100000;
 // intervals, bootstrap Ω with asymptotic intervals, bootstrap intervals with 3 Ω choices.
 constexpr int kParameters = 3 + 4 + 4 + 4;
 constexpr int kCells = kParameters * (2 + 1 + 3);
-// Bonferroni-corrected binomial band (header comment).
-const double kCoverLow =
-    0.95 - latent::normal_quantile(1 - 0.01 / kCells) * std::sqrt(0.95 * 0.05 / kR);
+static_assert(kCells == 90);
+static_assert(kAlphaTail == 0.01 / (2 * kCells) / 2);  // α'/2 (header comment)
 
 void write_table(const std::string& test, const std::string& md) {
   std::cout << md;  // the CI log keeps the table
@@ -191,27 +268,38 @@ void write_table(const std::string& test, const std::string& md) {
 
 TEST(GmwmMonteCarlo, AsymptoticCoverageBiasRmseForEachOmega) {
   std::ostringstream md;
+  int lo = 0, hi = kR;
+  while (!coverage_accepted(lo, kR)) ++lo;
+  while (!coverage_accepted(hi, kR)) --hi;
   md << "N = " << kN << ", seeds 1000·case + r; asymptotic (sandwich) intervals, two-sided 95 %; "
-     << "binomial acceptance band for coverage [" << fmt(kCoverLow) << ", 1].\n";
+     << "exact binomial acceptance band for coverage [" << fmt(double(lo) / kR) << ", "
+     << fmt(double(hi) / kR) << "] (" << lo << ".." << hi << " of " << kR
+     << "), two-sided, Bonferroni over " << 2 * kCells << " checks; SE/SD band per cell.\n";
   std::uint64_t case_seed = 1000;
   for (const auto& c : kCases) {
     Options diag;
     diag.weights = Weights::diagonal;
     Options optimal;
     optimal.weights = Weights::optimal;
+    Options established;
+    established.weights = Weights::diagonal_ci_width;
     Options eta3;
     eta3.weights = Weights::diagonal_eta3;
     const auto a = run(c.truth, c.model, kN, kR, case_seed, diag, true);
     const auto b = run(c.truth, c.model, kN, kR, case_seed, optimal, true);  // same series
+    const auto w = run(c.truth, c.model, kN, kR, case_seed, established);
     const auto e = run(c.truth, c.model, kN, kR, case_seed, eta3);
     case_seed += 1000;
     append_table(md, c.title, a, "diagonal", kR);
     append_table(md, c.title, b, "optimal", kR);
-    append_table(md, c.title, e,
-                 "diagonal-eta3 (one-step, the established implementation's; not asserted)", kR);
+    append_table(md, c.title, w,
+                 "diagonal-ci-width (one-step 1/(CI width)², the established implementation's; "
+                 "not asserted)",
+                 kR);
+    append_table(md, c.title, e, "diagonal-eta3 (one-step η/(2ν̂²); not asserted)", kR);
     for (std::size_t i = 0; i < a.cells.size(); ++i) {
-      EXPECT_GE(a.cells[i].coverage, kCoverLow) << c.title << " diagonal " << a.cells[i].name;
-      EXPECT_GE(b.cells[i].coverage, kCoverLow) << c.title << " optimal " << b.cells[i].name;
+      expect_cell(a.cells[i], std::string(c.title) + " diagonal");
+      expect_cell(b.cells[i], std::string(c.title) + " optimal");
       // Optimal Ω must not be worse than diagonal. Same series (paired); the relative MC
       // standard error of an RMSE at R = 200 is ≈ 1/√(2R) = 5 %: allow 2 SE.
       EXPECT_LE(b.cells[i].rmse, 1.10 * a.cells[i].rmse) << c.title << " " << a.cells[i].name;
@@ -263,9 +351,7 @@ void bootstrap_case(std::size_t case_index) {
     opt.seed = 7;     // base: run() gives each replicate its own bootstrap streams
     const auto a = run(c.truth, c.model, kN, kR, seed, opt);
     append_table(md, c.title, a, v.label, kR);
-    for (const auto& cell : a.cells) {
-      EXPECT_GE(cell.coverage, kCoverLow) << c.title << " " << v.label << " " << cell.name;
-    }
+    for (const auto& cell : a.cells) expect_cell(cell, std::string(c.title) + " " + v.label);
     EXPECT_LE(a.failed, kR / 100) << c.title << " " << v.label;
   }
   write_table(std::string("bootstrap_") + std::to_string(case_index), md.str());
