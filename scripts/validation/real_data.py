@@ -378,10 +378,11 @@ def mtig(latent, data, work, img):
         # MATHS 9: the course's package computes its biweight constant with a sign error, so its requested
         # 0.6 delivers ~0.73 true Gaussian efficiency; eff 0.73 here is the same tuning constant.
         ("robust073_diag", "robust eff 0.73 (= course c), diagonal Ω", "diagonal", True, 0.73),
-        # The course's own Ω: one-step diagonal from the η₃ χ² law (--weights diagonal-eta3), so that these two
-        # runs are the same estimator as the published fits.
-        ("classical_eta3", "classical, one-step η₃ diagonal Ω (= course Ω)", "diagonal-eta3", False, None),
-        ("robust073_eta3", "robust eff 0.73 (= course c), one-step η₃ diagonal Ω (= course Ω)", "diagonal-eta3",
+        # One-step η₃ diagonal Ω, diag η/(2ν̂²) (--weights diagonal-eta3). This is NOT the course's Ω: that one is
+        # diag 1/(CI width)² (gmwm::Weights::diagonal_ci_width, which the CLI does not expose yet; the comparison
+        # with the course on its own Ω is tests/cli/real_data_reference_test.cpp, MtigCourseOmega...).
+        ("classical_eta3", "classical, one-step η₃ diagonal Ω", "diagonal-eta3", False, None),
+        ("robust073_eta3", "robust eff 0.73 (= course c), one-step η₃ diagonal Ω", "diagonal-eta3",
          True, 0.73),
     ]
     res = {}

@@ -15,9 +15,10 @@
 // false-alarm rate), each two-sided with α'/2 per tail:
 //  1. Coverage. With R replicates and true coverage 0.95 the count of covering intervals is
 //     Binomial(R, 0.95) (exact, no normal approximation): accept a count k unless P(X ≤ k) < α'/2
-//     or P(X ≥ k) < α'/2. At R = 200: accept 179..200, i.e. coverage [0.895, 1]. The upper tail
-//     cannot reject at this R (P(X = 200) = 0.95²⁰⁰ = 3.5e-5 > α'/2 = 2.8e-5): over-wide
-//     intervals are caught by check 2, not by coverage.
+//     or P(X ≥ k) < α'/2. At R = 200: accept 176..200, i.e. coverage [0.88, 1] (the binomial lower
+//     tail is heavier than the normal approximation's [0.888, 1]). The upper tail cannot reject at
+//     this R (P(X = 200) = 0.95²⁰⁰ = 3.5e-5 > α'/2 = 2.8e-5): over-wide intervals are caught by
+//     check 2, not by coverage.
 //  2. Mean SE / SD. The SD of the R estimates is itself random: for a sample variance s²,
 //     Var(s²) ≈ σ⁴ (κ − 1)/(R − 1) (κ the kurtosis), so by the delta method
 //     Var(log s) ≈ (κ − 1)/(4(R − 1)), which is 1/(2(R − 1)) for Gaussian estimates (relative SE
