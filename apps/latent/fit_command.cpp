@@ -49,6 +49,8 @@ gmwm::Options gmwm_options(const FitArgs& a) {
   gmwm::Options o;
   if (a.weights == "diagonal")
     o.weights = gmwm::Weights::diagonal;
+  else if (a.weights == "diagonal-ci-width")
+    o.weights = gmwm::Weights::diagonal_ci_width;
   else if (a.weights == "diagonal-eta3")
     o.weights = gmwm::Weights::diagonal_eta3;
   else if (a.weights == "optimal")
@@ -290,9 +292,12 @@ void register_fit_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--weights", a->weights,
                   "GMWM weighting Ω: diagonal (two-step, diag of the analytic V) | optimal "
-                  "(two-step, full V) | bootstrap (two-step, simulated V) | diagonal-eta3 "
-                  "(one-step, diag η/(2ν̂²); not the established implementation's Ω) | identity")
-      ->check(CLI::IsMember({"diagonal", "diagonal-eta3", "optimal", "bootstrap", "identity"}))
+                  "(two-step, full V) | bootstrap (two-step, simulated V) | diagonal-ci-width "
+                  "(one-step, diag 1/(ci_high − ci_low)² of the WV's intervals: the R package "
+                  "simts' Ω, tested against its output) | diagonal-eta3 (one-step, diag "
+                  "η/(2ν̂²)) | identity")
+      ->check(CLI::IsMember(
+          {"diagonal", "diagonal-ci-width", "diagonal-eta3", "optimal", "bootstrap", "identity"}))
       ->capture_default_str();
   cmd->add_option("--ci", a->ci, "Intervals: asymptotic | bootstrap | none")
       ->check(CLI::IsMember({"asymptotic", "bootstrap", "none"}))

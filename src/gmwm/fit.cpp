@@ -11,7 +11,9 @@
 #include "fit_inference.hpp"
 #include "latent/core/distributions.hpp"
 #include "latent/core/error.hpp"
+#include "latent/core/message.hpp"
 #include "latent/gmwm/objective.hpp"
+#include "latent/variance/biweight.hpp"
 #include "optimiser.hpp"
 #include "starting_values.hpp"
 
@@ -68,9 +70,12 @@ void validate_options(const Options& opt) {
     throw InvalidArgument("gmwm::fit: options.alpha = " + std::to_string(opt.alpha) +
                           "; expected a value in (0, 1)");
   }
-  if (opt.robust && !(opt.efficiency > 0.0 && opt.efficiency < 1.0)) {
-    throw InvalidArgument("gmwm::fit: options.efficiency = " + std::to_string(opt.efficiency) +
-                          "; expected a value in (0, 1)");
+  if (opt.robust && !variance::biweight_efficiency_accepted(opt.efficiency)) {
+    throw InvalidArgument("gmwm::fit: robust Gaussian efficiency (options.efficiency) = " +
+                          format_number(opt.efficiency) + "; expected a value in [" +
+                          format_number(variance::kBiweightMinEfficiency) + ", " +
+                          format_number(variance::kBiweightMaxEfficiency) +
+                          "], where the biweight estimator is consistent");
   }
   const bool needs_b = opt.weights == Weights::bootstrap || opt.ci == Intervals::bootstrap;
   if (needs_b && opt.bootstrap_replicates < 2) {

@@ -318,9 +318,9 @@ TEST_F(CliContract, FifoOutputIsWrittenThroughNotReplaced) {
   const fs::path fifo = dir / "p.json";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const std::string got = (dir / "got.json").string();
-  const std::string cmd = "cat '" + fifo.string() + "' > '" + got + "' & '" + LATENT_CLI_PATH +
-                          "' info " + path("w.csv") + " --rate 1 -q -o '" + fifo.string() +
-                          "'; rc=$?; wait; exit $rc";
+  const std::string cmd = "timeout 60 cat '" + fifo.string() + "' > '" + got + "' & '" +
+                          LATENT_CLI_PATH + "' info " + path("w.csv") + " --rate 1 -q -o '" +
+                          fifo.string() + "'; rc=$?; wait; exit $rc";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
@@ -335,9 +335,10 @@ TEST_F(CliContract, ClosedPipeIsAWriteError) {
   TempDir dir;
   const fs::path fifo = dir / "p.csv";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const std::string cmd = "head -c 10 '" + fifo.string() + "' > /dev/null & '" + LATENT_CLI_PATH +
-                          "' simulate --model 'WN(1)' --n 200000 -o '" + fifo.string() + "' 2>'" +
-                          (dir / "err.txt").string() + "'; rc=$?; wait; exit $rc";
+  const std::string cmd = "timeout 60 head -c 10 '" + fifo.string() + "' > /dev/null & '" +
+                          LATENT_CLI_PATH + "' simulate --model 'WN(1)' --n 200000 -o '" +
+                          fifo.string() + "' 2>'" + (dir / "err.txt").string() +
+                          "'; rc=$?; wait; exit $rc";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 2);
@@ -455,6 +456,19 @@ TEST_F(CliContract, FormerlySilentNonsenseNowGivesTheRightNumbers) {
   r = run_cli("info " + (dir / "cr.csv").string() + " --rate 1 --json", scratch_->path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"rows\": 5"), std::string::npos) << r.out;
+}
+
+// Every --weights value the help lists is accepted and gives a fit of white noise near the truth
+// (σ² = 1e-4 at N = 20000: SE 1e-4·√(2/N) = 1e-6; 10 SE allowed for the less efficient weights).
+TEST_F(CliContract, EveryWeightsValueFits) {
+  for (const char* w :
+       {"diagonal", "diagonal-ci-width", "diagonal-eta3", "optimal", "bootstrap", "identity"}) {
+    const auto r = run_cli("fit " + path("w.csv") + " --rate 1 --model WN --json --weights " + w,
+                           scratch_->path());
+    ASSERT_EQ(r.exit_code, 0) << w << ": " << r.err;
+    const auto col = nlohmann::json::parse(r.out)["columns"][0];
+    EXPECT_NEAR(col["parameters"][0]["value"].get<double>(), 1e-4, 1e-5) << w;
+  }
 }
 
 // -o - prints on standard output and writes no file.
