@@ -139,6 +139,18 @@ class CliContract : public ::testing::Test {
   };
 
   static void check(const Case& c) {
+    const auto* result = ::testing::UnitTest::GetInstance()->current_test_info()->result();
+    const int parts_before = result->total_part_count();
+    check_case(c);
+    // LATENT_CONTRACT_LOG=1 lists every case with its outcome (to run the table against another
+    // build of the tool, e.g. the one before a fix, and see which rows it fails).
+    if (std::getenv("LATENT_CONTRACT_LOG"))
+      std::fprintf(stderr, "contract-case %s row %s: %s\n",
+                   result->total_part_count() > parts_before ? "FAIL" : "pass", c.row.c_str(),
+                   c.args.c_str());
+  }
+
+  static void check_case(const Case& c) {
     const auto before = snapshot(data_->path());
     const std::string args = expand(c.args);
     const auto t0 = std::chrono::steady_clock::now();
