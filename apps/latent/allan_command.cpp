@@ -174,13 +174,7 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
     }
   };
   // A NaN/Inf along the way is a failed estimation (exit 3, no file), never a table with exit 0.
-  std::string failure;
-  for (std::size_t c = 0; c < results.size() && failure.empty(); ++c) {
-    if (results[c].status == Status::numerical_failure)
-      failure = "column '" + f.series[c].name + "': " + results[c].message;
-  }
-  emit(out, j, csv, table, /*write_files=*/failure.empty());
-  if (!failure.empty()) throw EstimationFailed(failure + " (no output file written)");
+  emit_or_fail(out, j, csv, table, first_numerical_failure(results, f.series));
 }
 
 }  // namespace
@@ -197,9 +191,7 @@ void register_allan_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--taus", a->taus, "Cluster sizes: octave | decade | all | N-per-decade")
       ->capture_default_str();
-  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals, in (0, 1)")
-      ->check(number_in(0, 1, true, true))
-      ->capture_default_str();
+  add_confidence_option(*cmd, a->confidence);
   cmd->add_option("--noise-alpha", a->noise_alpha,
                   "Power-law noise exponent α (-2..2) for the EDF; default: identified per τ")
       ->check(integer_in(-2, 2));

@@ -13,6 +13,7 @@
 #include "exit_codes.hpp"
 #include "latent/core/error.hpp"
 #include "latent/io/atomic_file.hpp"
+#include "latent/variance/biweight.hpp"
 
 namespace latent::cli {
 namespace {
@@ -275,6 +276,29 @@ void emit(const OutputArgs& o, const nlohmann::json& json, const std::function<s
   }
   std::fflush(stdout);
   if (std::ferror(stdout)) throw IoError("cannot write standard output");
+}
+
+void emit_or_fail(const OutputArgs& o, const nlohmann::json& json,
+                  const std::function<std::string()>& csv, const std::function<void()>& table,
+                  const std::string& failure) {
+  emit(o, json, csv, table, /*write_files=*/failure.empty());
+  if (!failure.empty()) throw EstimationFailed(failure + " (no output file written)");
+}
+
+void add_confidence_option(CLI::App& cmd, double& confidence) {
+  cmd.add_option("--confidence", confidence, "Two-sided confidence of the intervals, in (0, 1)")
+      ->check(number_in(0, 1, true, true))
+      ->capture_default_str();
+}
+
+void add_efficiency_option(CLI::App& cmd, double& efficiency) {
+  cmd.add_option("--eff", efficiency,
+                 fmt::format("Gaussian efficiency of the robust (biweight) wavelet variance, in "
+                             "[{}, {}]",
+                             variance::kBiweightMinEfficiency, variance::kBiweightMaxEfficiency))
+      ->check(number_in(variance::kBiweightMinEfficiency, variance::kBiweightMaxEfficiency, false,
+                        false))
+      ->capture_default_str();
 }
 
 std::string squared_unit(const std::string& unit) {

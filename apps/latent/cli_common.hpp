@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "latent/core/series.hpp"
+#include "latent/core/status.hpp"
 #include "latent/io/series_reader.hpp"
 
 namespace latent::cli {
@@ -82,6 +83,23 @@ std::vector<std::string> model_arg_files(const std::string& arg);
 // false (a failed estimation) only the terminal forms are printed: no file is written.
 void emit(const OutputArgs& o, const nlohmann::json& json, const std::function<std::string()>& csv,
           const std::function<void()>& table, bool write_files = true);
+// emit() for a verb whose estimation may have failed: with `failure` non-empty the terminal forms
+// are printed, no file is written, and EstimationFailed (exit 3) is thrown with that text.
+void emit_or_fail(const OutputArgs& o, const nlohmann::json& json,
+                  const std::function<std::string()>& csv, const std::function<void()>& table,
+                  const std::string& failure);
+// "column 'x': message" for the first result with Status::numerical_failure (a NaN/Inf along the
+// way), "" when there is none. `results[c]` belongs to `series[c]`.
+template <class Results>
+std::string first_numerical_failure(const Results& results, const std::vector<Series>& series) {
+  for (std::size_t c = 0; c < results.size(); ++c)
+    if (results[c].status == Status::numerical_failure)
+      return "column '" + series[c].name + "': " + results[c].message;
+  return "";
+}
+// The flags several verbs share, with one help text and one validator each.
+void add_confidence_option(CLI::App& cmd, double& confidence);
+void add_efficiency_option(CLI::App& cmd, double& efficiency);
 // Writes `content` to `path` atomically, or to stdout for "-".
 void write_output(const std::string& path, const std::string& content);
 

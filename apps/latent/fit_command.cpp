@@ -19,7 +19,6 @@
 #include "latent/io/kalibr.hpp"
 #include "latent/statespace/em.hpp"
 #include "latent/statespace/mle.hpp"
-#include "latent/variance/biweight.hpp"
 #include "model_arg.hpp"
 #include "text_table.hpp"
 
@@ -268,8 +267,7 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
       if (c + 1 < fits.size()) fmt::print("\n");
     }
   };
-  emit(out, j, csv, table, /*write_files=*/failure.empty());
-  if (!failure.empty()) throw EstimationFailed(failure + " (no output file written)");
+  emit_or_fail(out, j, csv, table, failure);
 }
 
 }  // namespace
@@ -307,22 +305,14 @@ void register_fit_command(CLI::App& app) {
       ->check(integer_in(10, 100000))
       ->capture_default_str();
   cmd->add_flag("--robust", a->robust, "Robust GMWM (biweight wavelet variance)");
-  cmd->add_option("--eff", a->eff,
-                  fmt::format("Gaussian efficiency of the robust WV, in [{}, {}]",
-                              latent::variance::kBiweightMinEfficiency,
-                              latent::variance::kBiweightMaxEfficiency))
-      ->check(number_in(latent::variance::kBiweightMinEfficiency,
-                        latent::variance::kBiweightMaxEfficiency, false, false))
-      ->capture_default_str();
+  add_efficiency_option(*cmd, a->eff);
   cmd->add_option("--levels", a->levels, "Fit WV levels B or A-B only (1-based)");
   cmd->add_option("--start", a->start, "Starting values: model text with values, or @FILE");
   cmd->add_option("--seed", a->seed, "Seed of every random stream (bootstrap), 0 … 2^64−1")
       ->check(uint64_text())
       ->capture_default_str();
   cmd->add_flag("--imu-constraints", a->imu_constraints, "AR1/MA1 coefficients in (0, 1)");
-  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals, in (0, 1)")
-      ->check(number_in(0, 1, true, true))
-      ->capture_default_str();
+  add_confidence_option(*cmd, a->confidence);
   cmd->add_option("--kalibr", a->kalibr,
                   "Write a Kalibr imu.yaml (needs gyro*/acc* columns and WN+RW in the model)")
       ->check(file_name());

@@ -4,7 +4,6 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
-#include "latent/variance/biweight.hpp"
 #include "latent/variance/wavelet_variance.hpp"
 #include "text_table.hpp"
 
@@ -87,13 +86,7 @@ void run(const InputArgs& in, const WvArgs& a, const OutputArgs& out) {
     }
   };
   // A NaN/Inf along the way is a failed estimation (exit 3, no file), never a table with exit 0.
-  std::string failure;
-  for (std::size_t c = 0; c < results.size() && failure.empty(); ++c) {
-    if (results[c].status == Status::numerical_failure)
-      failure = "column '" + f.series[c].name + "': " + results[c].message;
-  }
-  emit(out, j, csv, table, /*write_files=*/failure.empty());
-  if (!failure.empty()) throw EstimationFailed(failure + " (no output file written)");
+  emit_or_fail(out, j, csv, table, first_numerical_failure(results, f.series));
 }
 
 }  // namespace
@@ -107,18 +100,10 @@ void register_wv_command(CLI::App& app) {
   auto out = std::make_shared<OutputArgs>();
   add_input_args(*cmd, *in);
   cmd->add_flag("--robust", a->robust, "Robust (Tukey biweight) wavelet variance");
-  cmd->add_option("--eff", a->eff,
-                  fmt::format("Gaussian efficiency of the robust estimator, in [{}, {}]",
-                              latent::variance::kBiweightMinEfficiency,
-                              latent::variance::kBiweightMaxEfficiency))
-      ->check(number_in(latent::variance::kBiweightMinEfficiency,
-                        latent::variance::kBiweightMaxEfficiency, false, false))
-      ->capture_default_str();
+  add_efficiency_option(*cmd, a->eff);
   cmd->add_option("--levels", a->levels, "Number of levels J (default ⌊log₂N⌋ − 1)")
       ->check(integer_in(1, 62));
-  cmd->add_option("--confidence", a->confidence, "Two-sided confidence of the intervals, in (0, 1)")
-      ->check(number_in(0, 1, true, true))
-      ->capture_default_str();
+  add_confidence_option(*cmd, a->confidence);
   add_output_args(*cmd, *out, "the wavelet variance");
   cmd->callback([in, a, out] { run(*in, *a, *out); });
 }
