@@ -463,6 +463,31 @@ TEST_F(CliContract, FormerlySilentNonsenseNowGivesTheRightNumbers) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("inf"), std::string::npos) << r.out;
+  // 12. Random bytes read as raw float64: NaN/Inf are counted, the statistics of the rest are
+  // finite.
+  {
+    std::string bytes;
+    std::uint64_t z = 99;
+    for (int i = 0; i < 8 * 4096; ++i) {
+      z = z * 6364136223846793005ULL + 1442695040888963407ULL;
+      bytes += static_cast<char>(z >> 56);
+    }
+    write_text(dir / "random.f64", bytes);
+    r = run_cli("info " + (dir / "random.f64").string() + " --rate 1 --json", scratch_->path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto c = nlohmann::json::parse(r.out)["columns"][0];
+    ASSERT_TRUE(c["sd"].is_number()) << r.out;
+    EXPECT_TRUE(std::isfinite(c["sd"].get<double>())) << r.out;
+    EXPECT_TRUE(std::isfinite(c["mean"].get<double>())) << r.out;
+    // Exponent bits all ones (NaN/Inf) in about 1/2048 of 4096 random doubles.
+    int non_finite = 0;
+    for (int i = 0; i < 4096; ++i) {
+      double v = 0;
+      std::memcpy(&v, bytes.data() + 8 * i, 8);
+      non_finite += !std::isfinite(v);
+    }
+    EXPECT_EQ(c["non_finite"].get<int>(), non_finite);
+  }
   // 17. CR-only line endings are read as lines.
   write_text(dir / "cr.csv", "x\r1\r2\r3\r4\r5\r");
   r = run_cli("info " + (dir / "cr.csv").string() + " --rate 1 --json", scratch_->path());
