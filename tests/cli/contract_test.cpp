@@ -36,6 +36,12 @@ void write_text(const fs::path& p, const std::string& s) {
   f << s;
 }
 
+// The bytes of a string literal that may hold NULs (without the terminating one).
+template <std::size_t N>
+std::string bytes_of(const char (&s)[N]) {
+  return std::string(s, N - 1);
+}
+
 // Name → content of every file under `dir` (recursively; links by their target's content).
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> m;
@@ -99,10 +105,10 @@ class CliContract : public ::testing::Test {
     std::string big = "x\n";
     for (int i = 0; i < 64; ++i) big += (i % 2 ? "1e308\n" : "-1e308\n");
     write_text(d / "big.csv", big);
-    write_text(d / "binary.csv", std::string("x\n1\n2\0\x01\x02\n3\n", 12));
-    write_text(d / "utf16.csv", std::string("\xff\xfex\0\n\0001\0\n\0", 12));
+    write_text(d / "binary.csv", bytes_of("x\n1\n2\0\x01\x02\n3\n"));
+    write_text(d / "utf16.csv", bytes_of("\xff\xfex\0\n\0001\0\n\0"));  // "x\n1\n", UTF-16 LE
     // A .npy header with a negative dimension.
-    std::string npy = std::string("\x93NUMPY\x01\x00", 8);
+    std::string npy = bytes_of("\x93NUMPY\x01\x00");
     std::string dict = "{'descr': '<f8', 'fortran_order': False, 'shape': (-5,), }";
     while ((10 + dict.size() + 1) % 64) dict += ' ';
     dict += '\n';
