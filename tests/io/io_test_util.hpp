@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/messages.hpp"
+
 namespace latent::testing {
 
 inline void write_bytes(const std::filesystem::path& p, std::string_view bytes) {
@@ -37,21 +39,6 @@ inline std::vector<std::string> list_dir(const std::filesystem::path& dir) {
     names.push_back(e.path().filename().string());
   }
   return names;
-}
-
-// Runs `f`, expects it to throw E, and returns the message (empty when nothing was thrown).
-template <typename E, typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "unexpected exception type: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "no exception thrown";
-  return {};
 }
 
 }  // namespace latent::testing

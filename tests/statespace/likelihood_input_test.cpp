@@ -2,6 +2,7 @@
 // overflowing values.
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include "latent/process/model.hpp"
 #include "latent/statespace/em.hpp"
 #include "latent/statespace/mle.hpp"
+#include "testing/messages.hpp"
 
 namespace ss = latent::statespace;
 using latent::process::Model;
@@ -38,12 +40,7 @@ latent::SeriesView view(const std::vector<double>& y) {
 
 template <typename F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const latent::InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
+  return latent::testing::message_of<latent::InvalidArgument>(std::forward<F>(f));
 }
 
 // σ̂² of WN after removing the sample mean has SD σ²√(2/N) (χ²_{N−1}/N); the removed mean has SD

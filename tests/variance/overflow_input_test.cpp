@@ -2,6 +2,7 @@
 // estimators, never a NaN result with status ok.
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include "latent/core/screen.hpp"
 #include "latent/variance/allan_variance.hpp"
 #include "latent/variance/wavelet_variance.hpp"
+#include "testing/messages.hpp"
 
 namespace lv = latent::variance;
 
@@ -23,12 +25,7 @@ std::vector<double> alternating(double a, std::size_t n = 1024) {
 
 template <typename F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const latent::InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
+  return latent::testing::message_of<latent::InvalidArgument>(std::forward<F>(f));
 }
 
 void expect_overflow_message(const std::string& e) {
