@@ -161,7 +161,7 @@ std::vector<std::string> component_labels(const process::Model& m) {
 
 std::optional<double> ColumnFit::white_noise_density() const {
   for (const auto& e : eng)
-    if (e.component == "WN" && e.name == "noise_density") return e.value;
+    if (e.name == "noise_density") return e.value;  // WN, or a GM that is the white noise
   return std::nullopt;
 }
 

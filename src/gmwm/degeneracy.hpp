@@ -3,6 +3,7 @@
 // domain is indistinguishable from another process over the record and is reported at a bound.
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 
 #include "latent/process/model.hpp"
 #include "latent/process/process.hpp"
+#include "latent/variance/wavelet_variance.hpp"
 
 namespace latent::gmwm::detail {
 
@@ -43,18 +45,52 @@ inline bool same_beta(double a, double b) { return std::abs(a - b) <= 1e-6 * std
 // "%.2g" of v, for messages.
 std::string sci(double v);
 
-// A degenerate GM whose WV equals another component's exactly, so that only the sum of their
-// variances is identified: a GM with βΔt > 50 (white noise) when the model has a WN, or a GM with
-// the same β (relative 1e-6) as an earlier one. absorb_degenerate_gms() moves its σ²_gm into that
-// component and leaves it a negligible σ²_gm (kAbsorbedVariance): ν(θ) and the objective are
-// unchanged, the GM is then reported at a bound and held, and the receiving component's interval
-// is that of the sum (a usable noise density) instead of one arbitrary split of it.
+// White-noise equivalent of a GM or AR1 component over the fitted levels: the WN variance s² whose
+// WV s²/τ_j best matches the component's WV ν_c(τ_j) (least squares weighted by 1/se_j², se_j the
+// standard error of the empirical ν̂_j), and the largest deviation max_j |ν_c(τ_j) − s²/τ_j| / se_j.
+// A deviation below kWhiteNoiseDeviation means the component cannot be told from a white noise at
+// any fitted level (the first level, where a short correlation shows, decides in practice): its
+// (β, σ²) are then not identified, only s² is. This replaces a fixed βΔt rule, which let a GM at
+// βΔt = 4.5–49 take up to 28 % of the white noise with status ok.
+struct WhiteNoiseEquivalent {
+  double variance = 0.0;       // s² (per sample)
+  double max_deviation = 0.0;  // in standard errors of ν̂
+};
+constexpr double kWhiteNoiseDeviation = 1.0;
+WhiteNoiseEquivalent white_noise_equivalent(const process::Process& c, std::span<const double> taus,
+                                            const Eigen::VectorXd& se);
+
+// Standard errors of ν̂ at the fitted levels first..last (χ² approximation, MATHS 2.3).
+Eigen::VectorXd wv_standard_errors(const variance::WaveletVariance& wv, int first, int last);
+
+// A GM or AR1 that is white noise over the fitted levels (white_noise_equivalent, and its
+// white-noise equivalent's WV above one standard error at the first level: else it is negligible,
+// not white noise), or a second GM with the same β (relative 1e-6) as an earlier one: only the sum
+// of the variances is identified. absorb_degenerate_gms() moves its variance into the receiving
+// component:
+//  * into the model's WN (the white-noise equivalent s²); the GM keeps its β and a negligible
+//    variance kAbsorbedVariance, and both of its parameters are held;
+//  * without a WN, the GM/AR1 itself becomes the white noise: GM β = kWhiteNoiseBetaDelta × rate
+//    (φ = e^{−60}, its WV is s²/τ to double precision), AR1 φ = 0, with variance s²; only β (φ) is
+//    held, so the variance keeps an interval (that of the white noise);
+//  * into the earlier GM of the same β.
+// ν(θ) changes by less than kWhiteNoiseDeviation standard errors at every fitted level (exactly 0
+// for the same-β case); the caller re-optimises with held_parameters() fixed, so that the optimiser
+// never walks the flat direction, and reports the component at a bound.
 struct Absorbed {
-  std::size_t gm = 0;    // component index (in the model passed) of the degenerate GM
-  std::size_t into = 0;  // component that received its variance
-  double variance = 0;   // σ²_gm moved
+  std::size_t gm = 0;    // component index (in the model passed) of the degenerate GM/AR1
+  std::size_t into = 0;  // component that received its variance (== gm: it became the WN)
+  double variance = 0;   // variance moved (s² for a white-noise GM)
+  double deviation = 0;  // max_deviation of its white-noise equivalent (0 for the same-β case)
 };
 constexpr double kAbsorbedVariance = 1e-300;
-std::vector<Absorbed> absorb_degenerate_gms(process::Model& m);
+constexpr double kWhiteNoiseBetaDelta = 60.0;
+std::vector<Absorbed> absorb_degenerate_gms(process::Model& m, std::span<const double> taus,
+                                            const Eigen::VectorXd& se);
+// Parameter indices that absorb_degenerate_gms() left to be held: both parameters of a GM/AR1 with
+// a negligible variance (≤ 1e3 × kAbsorbedVariance), β of a GM with βΔt ≥ kWhiteNoiseBetaDelta, φ
+// of an AR1 at exactly 0 that became the white noise. Derived from the values, so it survives the
+// canonical reordering.
+std::vector<Eigen::Index> held_parameters(const process::Model& m);
 
 }  // namespace latent::gmwm::detail

@@ -131,6 +131,7 @@ void revive_collapsed_drifts(process::Model& m, const std::vector<double>& taus,
                              const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& omega,
                              const Eigen::MatrixXd& R, int max_iterations, double drift_sign,
                              detail::OptimiseResult& result) {
+  const auto fixed = detail::held_parameters(m);
   for (std::size_t k = 0; k < m.size(); ++k) {
     if (m[k].code() != "DR" || m[k].size() != 1 || !m[k].has_values()) continue;
     const double w = m[k].values()(0);
@@ -148,7 +149,7 @@ void revive_collapsed_drifts(process::Model& m, const std::vector<double>& taus,
       Eigen::VectorXd v(1);
       v(0) = sign * frac * w_max;
       trial[k].set_values(v);
-      const auto res = detail::optimise(trial, taus, nu_hat, R, max_iterations);
+      const auto res = detail::optimise(trial, taus, nu_hat, R, max_iterations, fixed);
       const double f = weighted_objective(nu_hat, trial.wavelet_variance(taus), omega);
       if (res.usable && f < best * (1 - 1e-12)) {
         best = f;
@@ -156,6 +157,46 @@ void revive_collapsed_drifts(process::Model& m, const std::vector<double>& taus,
         result = res;
       }
     }
+  }
+}
+
+// GMs/AR1s that are white noise over the fitted levels, or share an earlier GM's β
+// (degeneracy.hpp): move their variance, then re-optimise the others with them held, so that the
+// optimiser does not walk the flat direction (β of a white-noise GM) to the iteration limit and
+// the receiving component's value is the optimum of the reduced model. Repeated while the refit
+// makes another component degenerate.
+void absorb_and_refit(process::Model& m, const std::vector<double>& taus,
+                      const Eigen::VectorXd& nu_hat, const Eigen::VectorXd& se,
+                      const Eigen::MatrixXd& omega, const Eigen::MatrixXd& R, int max_iterations,
+                      double drift_sign, detail::OptimiseResult& result,
+                      std::vector<detail::Absorbed>& absorbed) {
+  for (std::size_t round = 0; round < m.size(); ++round) {
+    const auto now = detail::absorb_degenerate_gms(m, taus, se);
+    if (now.empty()) return;
+    absorbed.insert(absorbed.end(), now.begin(), now.end());
+    process::Model trial(m);
+    auto res =
+        detail::optimise(trial, taus, nu_hat, R, max_iterations, detail::held_parameters(trial));
+    if (!res.usable) {
+      // Keep the absorbed point: ν(θ) is within the tolerance of the unabsorbed optimum.
+      result.converged = true;
+      result.termination = "degenerate components absorbed; refit unusable, absorbed point kept";
+      return;
+    }
+    revive_collapsed_drifts(trial, taus, nu_hat, omega, R, max_iterations, drift_sign, res);
+    m = std::move(trial);
+    result = res;
+  }
+}
+
+// Re-indexes absorption records after m.canonical_order() (perm = m.canonical_permutation()).
+void reindex(std::vector<detail::Absorbed>& absorbed, const std::vector<std::size_t>& perm) {
+  auto pos = [&](std::size_t k) {
+    return static_cast<std::size_t>(std::find(perm.begin(), perm.end(), k) - perm.begin());
+  };
+  for (auto& a : absorbed) {
+    a.gm = pos(a.gm);
+    a.into = pos(a.into);
   }
 }
 
@@ -310,6 +351,13 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
     revive_collapsed_drifts(best, taus, nu_hat, omega, R, opt.max_iterations, drift_sign, best_res);
   }
   best = best.canonical_order();
+  // Standard errors of ν̂ at the fitted levels: the yardstick of the white-noise test.
+  const Eigen::VectorXd se = detail::wv_standard_errors(wv, first, last);
+  std::vector<detail::Absorbed> absorbed;
+  if (out.status == Status::ok) {
+    absorb_and_refit(best, taus, nu_hat, se, omega, R, opt.max_iterations, drift_sign, best_res,
+                     absorbed);
+  }
   out.timings.optimise += seconds_since(t0);
 
   // Second step (MATHS 4.2): Ω = V̂⁻¹ at the first-step fit, then re-estimate. The diagonal Ω
@@ -355,18 +403,25 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
     t0 = Clock::now();
     if (iw.ok) {
       process::Model m(best);
-      auto res = detail::optimise(m, taus, nu_hat, R, opt.max_iterations);
+      auto res =
+          detail::optimise(m, taus, nu_hat, R, opt.max_iterations, detail::held_parameters(m));
       if (res.usable) {
         revive_collapsed_drifts(m, taus, nu_hat, omega, R, opt.max_iterations, drift_sign, res);
+        reindex(absorbed, m.canonical_permutation());
         best = m.canonical_order();
         best_res = res;
       }
     }
     out.timings.optimise += seconds_since(t0);
   }
-  // A GM that became white noise next to a WN, or a second GM with the same β: only the sum of
-  // the variances is identified, so give it to the other component (ν(θ) unchanged).
-  const auto absorbed = detail::absorb_degenerate_gms(best);
+  // A GM that is white noise over the fitted levels, or a second GM with the same β: only the sum
+  // of the variances is identified, so give it to the other component and refit the rest.
+  if (out.status == Status::ok || out.status == Status::not_positive_definite) {
+    t0 = Clock::now();
+    absorb_and_refit(best, taus, nu_hat, se, omega, R, opt.max_iterations, drift_sign, best_res,
+                     absorbed);
+    out.timings.optimise += seconds_since(t0);
+  }
   out.objective = weighted_objective(nu_hat, best.wavelet_variance(taus), omega);
   out.omega = omega;
   out.diagnostics.iterations = best_res.iterations;

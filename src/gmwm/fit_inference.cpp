@@ -10,9 +10,11 @@
 #include "bootstrap.hpp"
 #include "canonical.hpp"
 #include "degeneracy.hpp"
+#include "identification.hpp"
 #include "latent/core/distributions.hpp"
 #include "latent/gmwm/inference.hpp"
 #include "latent/gmwm/objective.hpp"
+#include "latent/process/registry.hpp"
 #include "optimiser.hpp"
 
 namespace latent::gmwm::detail {
@@ -168,13 +170,35 @@ void infer(const InferenceInput& in, Fit& out) {
       if (cmap[u] == a.into) into = u;
     }
     if (k == user.size() || into == user.size()) continue;
-    const bool wn = user[into].code() == "WN";
-    absorbed_msg[k] = (wn ? describe_degeneracy(component_name(k), GmDegeneracy::white_noise,
-                                                out.theta(off[k]), user.rate_hz(), n_samples)
-                          : component_name(k) + ": same correlation time as " +
-                                component_name(into) + ": the two act as one GM; drop one") +
-                      " (its variance " + sci(a.variance) + " is counted in " +
-                      component_name(into) + ", whose interval is that of the sum)";
+    const double tc = user[k].code() == "GM" ? 1.0 / out.theta(off[k]) : kNaN;
+    const std::string like_wn =
+        component_name(k) + ": its WV differs from a white noise's by at most " + sci(a.deviation) +
+        " standard errors of the empirical WV at every fitted level" +
+        (std::isfinite(tc) && a.gm != a.into
+             ? " (correlation time " + sci(tc) + " s, sampling interval " +
+                   sci(1.0 / user.rate_hz()) + " s)"
+             : "");
+    if (into == k) {
+      absorbed_msg[k] = like_wn + ": it is this model's white noise, of variance " +
+                        sci(a.variance) + " (" + (user[k].code() == "GM" ? "β" : "φ") +
+                        " held at the white-noise limit; its variance keeps an interval); use WN";
+    } else if (user[into].code() == "WN") {
+      absorbed_msg[k] = like_wn + ": absorbed into " + component_name(into) + " (its variance " +
+                        sci(a.variance) + " is counted in " + component_name(into) +
+                        ", whose interval is that of the sum); drop it or use WN";
+    } else {
+      absorbed_msg[k] = component_name(k) + ": same correlation time as " + component_name(into) +
+                        ": the two act as one GM; drop one (its variance " + sci(a.variance) +
+                        " is counted in " + component_name(into) +
+                        ", whose interval is that of the sum)";
+    }
+  }
+  // Parameters held by the fit (absorbed or white-noise GMs, degeneracy.hpp), user indices.
+  std::vector<bool> fit_held(static_cast<std::size_t>(p), false);
+  for (const auto c : held_parameters(in.fitted)) {
+    for (Eigen::Index i = 0; i < p; ++i) {
+      if (pmap[static_cast<std::size_t>(i)] == c) fit_held[static_cast<std::size_t>(i)] = true;
+    }
   }
   for (std::size_t k = 0; k < user.size(); ++k) {
     const auto info = user[k].parameter_info();
@@ -208,7 +232,22 @@ void infer(const InferenceInput& in, Fit& out) {
     // is the exception: ν is linear in ω², so on that scale it stays identified at ω = 0 and gets
     // a one-sided interval from 0 (below).
     const bool drift = user[k].code() == "DR";
-    if (any && !drift) {
+    // A GM/AR1 that is the model's white noise holds only β (φ): its variance is identified.
+    bool partly_held = false;
+    for (Eigen::Index i = off[k]; i < off[k + 1]; ++i) {
+      if (fit_held[static_cast<std::size_t>(i)] != fit_held[static_cast<std::size_t>(off[k])])
+        partly_held = true;
+    }
+    if (partly_held) {
+      for (Eigen::Index i = off[k]; i < off[k + 1]; ++i) {
+        held[static_cast<std::size_t>(i)] = fit_held[static_cast<std::size_t>(i)];
+        if (fit_held[static_cast<std::size_t>(i)] && !at_bound[static_cast<std::size_t>(i)]) {
+          at_bound[static_cast<std::size_t>(i)] = true;
+          any = true;
+          bound_names += (bound_names.empty() ? "" : ", ") + names[static_cast<std::size_t>(i)];
+        }
+      }
+    } else if (any && !drift) {
       for (Eigen::Index i = off[k]; i < off[k + 1]; ++i) held[static_cast<std::size_t>(i)] = true;
     }
     if (!absorbed_msg[k].empty()) {
@@ -363,20 +402,29 @@ void infer(const InferenceInput& in, Fit& out) {
     }
   }
 
-  // J-test (MATHS 4.5): minimum of the criterion with Ω = V̂⁻¹.
+  // J-test (MATHS 4.5): minimum of the criterion with Ω = V̂⁻¹. Its minimiser is also the centre
+  // of the weak-identification check below.
   const int dof = static_cast<int>(L - p);
-  if (dof >= 1) {
-    const auto iw = inverse_weights(V);
-    if (iw.ok) {
-      process::Model m(in.fitted);
-      optimise(m, in.taus, in.nu_hat, residual_matrix(iw.omega), in.opt.max_iterations);
-      const double T =
-          std::min(weighted_objective(in.nu_hat, m.wavelet_variance(in.taus), iw.omega),
-                   weighted_objective(in.nu_hat, in.fitted.wavelet_variance(in.taus), iw.omega));
+  std::vector<Eigen::Index> held_list;
+  for (Eigen::Index c = 0; c < p; ++c) {
+    if (held_c[static_cast<std::size_t>(c)]) held_list.push_back(c);
+  }
+  const auto iw_j = inverse_weights(V);
+  process::Model j_model(in.fitted);
+  double t_min = kNaN;
+  if (iw_j.ok) {
+    const double t_fit =
+        weighted_objective(in.nu_hat, in.fitted.wavelet_variance(in.taus), iw_j.omega);
+    const auto res = optimise(j_model, in.taus, in.nu_hat, residual_matrix(iw_j.omega),
+                              in.opt.max_iterations, held_list);
+    const double t_j = weighted_objective(in.nu_hat, j_model.wavelet_variance(in.taus), iw_j.omega);
+    if (!res.usable || !(t_j <= t_fit)) j_model = in.fitted;
+    t_min = std::min(t_j, t_fit);
+    if (dof >= 1) {
       out.j_test.computed = true;
-      out.j_test.statistic = T;
+      out.j_test.statistic = t_min;
       out.j_test.dof = dof;
-      out.j_test.p_value = chi2_sf(T, dof);
+      out.j_test.p_value = chi2_sf(t_min, dof);
     }
   }
 
@@ -408,6 +456,76 @@ void infer(const InferenceInput& in, Fit& out) {
     pe.ci_low = from_u(u - z * se_u, d);
     pe.ci_high = from_u(u + z * se_u, d);
   }
+  // Weak identification (identification.hpp): a component the criterion does not need, or a
+  // Wald interval spanning more than two decades, means the sandwich intervals cannot be trusted;
+  // the free parameters then get profile intervals, and those the data do not bound are named.
+  if (in.opt.ci == Intervals::asymptotic && iw_j.ok && std::isfinite(t_min)) {
+    const CriterionInput crit{j_model,    in.taus,   in.nu_hat,
+                              iw_j.omega, held_list, in.opt.max_iterations};
+    const auto removable = removable_components(crit, t_min, in.opt.alpha);
+    std::vector<Eigen::Index> profiled;  // canonical, free, not a drift
+    Eigen::VectorXd step_u = Eigen::VectorXd::Constant(p, kNaN);
+    bool wide = false;
+    for (Eigen::Index i = 0; i < p; ++i) {
+      const auto c = pmap[static_cast<std::size_t>(i)];
+      if (held_c[static_cast<std::size_t>(c)] || drift_c[static_cast<std::size_t>(c)]) continue;
+      std::size_t k = 0;
+      while (off[k + 1] <= i) ++k;
+      if (user[k].code() == "DR") continue;
+      const auto d = user[k].domain(static_cast<std::size_t>(i - off[k]));
+      const auto& pe = out.parameters[static_cast<std::size_t>(i)];
+      step_u(c) = pe.se / std::abs(dv_du(pe.value, d));
+      // More than two decades: |log(hi/lo)| = 2 z se_u > ln 100 (or no finite interval at all).
+      if (d == process::Domain::positive && !(pe.ci_high <= 100 * pe.ci_low)) wide = true;
+      profiled.push_back(c);
+    }
+    if ((!removable.empty() || wide) && !profiled.empty()) {
+      double t_cut = t_min;
+      const auto prof = profile_intervals(crit, profiled, step_u, in.opt.alpha, t_cut);
+      std::string unbounded;
+      for (std::size_t q = 0; q < profiled.size(); ++q) {
+        Eigen::Index i = 0;
+        while (pmap[static_cast<std::size_t>(i)] != profiled[q]) ++i;
+        auto& pe = out.parameters[static_cast<std::size_t>(i)];
+        std::size_t k = 0;
+        while (off[k + 1] <= i) ++k;
+        const auto d = user[k].domain(static_cast<std::size_t>(i - off[k]));
+        pe.ci_low = prof[q].low;
+        pe.ci_high = prof[q].high;
+        pe.se = kNaN;  // the profile interval is not a ± SE interval
+        pe.profile = true;
+        const bool open = prof[q].low_open || prof[q].high_open;
+        const bool span = d == process::Domain::positive && !(pe.ci_high <= 100 * pe.ci_low);
+        if (open || span) {
+          pe.identified = false;
+          unbounded += (unbounded.empty() ? "" : ", ") + pe.name + " [" + sci(pe.ci_low) + ", " +
+                       sci(pe.ci_high) + "]";
+        }
+      }
+      std::string why;
+      for (const auto& r : removable) {
+        std::size_t u = 0;
+        while (u < user.size() && cmap[u] != r.component) ++u;
+        if (u == user.size()) continue;
+        why += (why.empty() ? "" : "; ") + std::string("setting ") + component_name(u) +
+               " to zero raises the criterion by only " + sci(std::max(r.increase, 0.0)) + " (< " +
+               sci(r.critical) + ")";
+      }
+      if (wide && why.empty()) why = "a Wald interval spans more than two decades";
+      const std::string text =
+          "weakly identified at N = " + std::to_string(in.wv.n) + ": " + why +
+          (unbounded.empty() ? "" : "; not identified at this N: " + unbounded) +
+          "; intervals of the free parameters are profile intervals of the J-test criterion";
+      if (!unbounded.empty() && (out.status == Status::ok || out.status == Status::at_bound)) {
+        const std::string previous = out.message;
+        out.status = Status::weakly_identified;
+        out.message = text + (previous.empty() ? "" : "; " + previous);
+      } else {
+        out.message += (out.message.empty() ? "" : "; ") + text;
+      }
+    }
+  }
+
   // Engineering quantities: delta method (on the log scale when positive).
   out.engineering.clear();
   for (std::size_t k = 0; k < out.model.size(); ++k) {
@@ -430,7 +548,12 @@ void infer(const InferenceInput& in, Fit& out) {
       // transformed scale (MATHS 4.4): the same coverage, and it stays in the quantity's domain
       // (a log-scale delta interval of φ ≈ 1 exceeded 1).
       const bool image = image_interval(out, off, k, ev, ee.ci_low, ee.ci_high);
-      if (!image && ev.value > 0) {
+      bool unidentified = false;
+      for (Eigen::Index i = off[k]; i < off[k + 1]; ++i)
+        unidentified = unidentified || !out.parameters[static_cast<std::size_t>(i)].identified;
+      if (!image && unidentified) {
+        ee.ci_low = ee.ci_high = kNaN;  // a delta-method interval would pretend it is bounded
+      } else if (!image && ev.value > 0) {
         ee.ci_low = ev.value * std::exp(-z * ee.se / ev.value);
         ee.ci_high = ev.value * std::exp(z * ee.se / ev.value);
       } else if (!image) {
@@ -438,6 +561,30 @@ void infer(const InferenceInput& in, Fit& out) {
         ee.ci_high = ev.value + z * ee.se;
       }
       out.engineering.push_back(std::move(ee));
+    }
+    // A GM/AR1 that is the model's white noise (β or φ held, variance free) also reports the
+    // white noise's quantities (noise density, σ), the images of its variance's interval.
+    const auto iv = static_cast<std::size_t>(off[k]) + 1;
+    if (nk == 2 && fit_held[iv - 1] && !fit_held[iv]) {
+      auto wn = process::make_process("WN");
+      wn->set_rate_hz(user.rate_hz());
+      wn->set_values(Eigen::VectorXd::Constant(1, out.theta(off[k] + 1)));
+      const auto& pv = out.parameters[iv];
+      for (const auto& ev : wn->engineering(out.unit)) {
+        EngineeringEstimate ee;
+        ee.component = k;
+        ee.name = ev.name;
+        ee.symbol = ev.symbol;
+        ee.unit = ev.unit;
+        ee.value = ev.value;
+        ee.se = ev.gradient.size() == 1 ? std::abs(ev.gradient(0)) * pv.se : kNaN;
+        if (!engineering_interval_from_parameter(
+                *wn, ev, out.unit, Eigen::VectorXd::Constant(1, pv.ci_low),
+                Eigen::VectorXd::Constant(1, pv.ci_high), ee.ci_low, ee.ci_high)) {
+          ee.ci_low = ee.ci_high = kNaN;
+        }
+        out.engineering.push_back(std::move(ee));
+      }
     }
   }
 

@@ -125,7 +125,7 @@ std::vector<Eigen::Index> collapsed_drifts(const process::Model& model,
 // One Levenberg–Marquardt solve with the `held` parameters constant.
 OptimiseResult solve(process::Model& model, std::span<const double> taus,
                      const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R, int max_iterations,
-                     const std::vector<Eigen::Index>& held);
+                     const std::vector<Eigen::Index>& held, const UpperBounds& upper);
 
 }  // namespace
 
@@ -154,14 +154,33 @@ Eigen::MatrixXd residual_matrix(const Eigen::MatrixXd& omega) {
 OptimiseResult optimise(process::Model& model, std::span<const double> taus,
                         const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R,
                         int max_iterations) {
-  const auto held = collapsed_drifts(model, taus, nu_hat);
-  auto out = solve(model, taus, nu_hat, R, max_iterations, held);
+  return optimise(model, taus, nu_hat, R, max_iterations, {});
+}
+
+OptimiseResult optimise(process::Model& model, std::span<const double> taus,
+                        const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R, int max_iterations,
+                        const std::vector<Eigen::Index>& fixed) {
+  return optimise(model, taus, nu_hat, R, max_iterations, fixed, {});
+}
+
+OptimiseResult optimise(process::Model& model, std::span<const double> taus,
+                        const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R, int max_iterations,
+                        const std::vector<Eigen::Index>& fixed, const UpperBounds& upper) {
+  auto with_fixed = [&](std::vector<Eigen::Index> h) {
+    for (const auto i : fixed) {
+      if (std::find(h.begin(), h.end(), i) == h.end()) h.push_back(i);
+    }
+    std::sort(h.begin(), h.end());
+    return h;
+  };
+  const auto held = with_fixed(collapsed_drifts(model, taus, nu_hat));
+  auto out = solve(model, taus, nu_hat, R, max_iterations, held, upper);
   if (!out.usable) return out;
   // A drift that collapsed during this solve: hold it and polish the others.
-  const auto now = collapsed_drifts(model, taus, nu_hat);
+  const auto now = with_fixed(collapsed_drifts(model, taus, nu_hat));
   if (now.size() > held.size()) {
     process::Model polished(model);
-    const auto again = solve(polished, taus, nu_hat, R, max_iterations, now);
+    const auto again = solve(polished, taus, nu_hat, R, max_iterations, now, upper);
     if (again.usable && again.objective <= out.objective) {
       model = std::move(polished);
       const int first = out.iterations;
@@ -176,7 +195,7 @@ namespace {
 
 OptimiseResult solve(process::Model& model, std::span<const double> taus,
                      const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& R, int max_iterations,
-                     const std::vector<Eigen::Index>& held) {
+                     const std::vector<Eigen::Index>& held, const UpperBounds& upper) {
   OptimiseResult out;
   const Eigen::VectorXd u = model.to_unconstrained();
   if (static_cast<Eigen::Index>(held.size()) >= u.size()) {  // nothing to optimise
@@ -214,6 +233,11 @@ OptimiseResult solve(process::Model& model, std::span<const double> taus,
   if (!held.empty()) {
     std::vector<int> constant(held.begin(), held.end());
     problem.SetManifold(x.data(), new ceres::SubsetManifold(static_cast<int>(x.size()), constant));
+  }
+  for (const auto& [i, b] : upper) {
+    if (i < 0 || i >= u.size()) continue;
+    x[static_cast<std::size_t>(i)] = std::min(x[static_cast<std::size_t>(i)], b);
+    problem.SetParameterUpperBound(x.data(), static_cast<int>(i), b);
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;

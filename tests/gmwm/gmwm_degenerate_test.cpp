@@ -130,7 +130,8 @@ TEST(GmwmDegenerate, WhiteNoiseGmIsCountedInWn) {
   const auto f =
       latent::gmwm::fit(x, Model::parse("WN(sigma2=0.4)+GM(beta=1000,sigma2_gm=0.6)"), opt, 1.0);
   EXPECT_EQ(f.status, Status::at_bound) << f.message;
-  EXPECT_NE(f.message.find("GM: correlation time"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("GM: its WV differs from a white noise's"), std::string::npos)
+      << f.message;
   EXPECT_NE(f.message.find("is counted in WN"), std::string::npos) << f.message;
   EXPECT_TRUE(param(f, "GM.beta").at_bound);
   EXPECT_LT(param(f, "GM.sigma2_gm").value, 1e-200);

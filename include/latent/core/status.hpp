@@ -11,6 +11,8 @@ enum class Status {
   not_positive_definite,  // a covariance lost definiteness
   too_few_samples,        // not enough data for what was asked (e.g. a scale)
   numerical_failure,      // NaN/Inf produced along the way
+  weakly_identified,      // some parameters are not identified at this sample size (the message
+                          // names them); the others' intervals are profile intervals
 };
 
 constexpr std::string_view to_string(Status s) {
@@ -27,6 +29,8 @@ constexpr std::string_view to_string(Status s) {
       return "too_few_samples";
     case Status::numerical_failure:
       return "numerical_failure";
+    case Status::weakly_identified:
+      return "weakly_identified";
   }
   return "unknown";
 }

@@ -89,11 +89,17 @@ struct ParameterEstimate {
   double se = 0.0;      // standard error (asymptotic; bootstrap SD with bootstrap intervals)
   double ci_low = 0.0;  // two-sided 1 − alpha interval
   double ci_high = 0.0;
-  bool at_bound = false;  // at (numerically) the edge of its domain, or its component negligible
+  bool at_bound = false;   // at (numerically) the edge of its domain, or its component negligible
+  bool profile = false;    // ci is a profile interval (weak-identification check, docs/gmwm.md)
+  bool identified = true;  // false: the data do not bound it at this N (its profile interval is
+                           // open or spans more than two decades; Status::weakly_identified)
   // A component with a parameter at a bound is held fixed for the intervals: all its parameters
   // get NaN se/ci (and NaN rows in Fit::covariance); the others' intervals are conditional on it.
   // GM degeneracies (Fit::message names them): β·Δt < 1e-3/N (correlation time > 1e3 × record:
-  // a random constant / RW), β·Δt > 50 (φ < e^-50: white noise), σ²_gm negligible, or the same β
+  // a random constant / RW); white noise: its WV within one standard error of ν̂ of a white
+  // noise's at every fitted level (its variance then goes into the model's WN, both parameters
+  // held; without a WN the GM is the white noise: β held at the white-noise limit, σ²_gm keeps
+  // its interval and the component also reports noise_density); σ²_gm negligible; or the same β
   // as an earlier GM (only the sum of their σ² is identified).
 };
 

@@ -1,0 +1,60 @@
+#pragma once
+// Weak identification of a GMWM fit (internal, issue 17): which components the data do not need,
+// and profile intervals where the sandwich (Wald) ones do not cover.
+//
+// Both use the criterion T(θ) = (ν̂ − ν(θ))ᵀ V̂⁻¹ (ν̂ − ν(θ)) of the J-test (MATHS 4.5), whose
+// differences are asymptotically χ² whatever Ω the point estimate used (the GMM distance test):
+//  * a component k is *removable* when fixing it at zero (its variance → 0) raises min T by less
+//    than χ²_{p_k, 1−α}: then the split between it and its neighbours (a slow GM next to a RW,
+//    two GMs) is not determined by the data at this N, and the sandwich intervals, which assume a
+//    well-separated optimum, do not cover (issue 17: RW coverage 61 % of ok fits at N = 2¹⁷);
+//  * the profile interval of θ_i is {v : min_{θ₋ᵢ} T(θ | θ_i = v) − min T ≤ χ²_{1, 1−α}}, traced
+//    on the transformed scale u of MATHS 4.1 with warm starts, so that the other parameters follow
+//    the valley (the RW taking over the GM's slow part as β → 0).
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "latent/process/model.hpp"
+
+namespace latent::gmwm::detail {
+
+struct CriterionInput {
+  const process::Model& fitted;  // canonical order, fitted values
+  std::span<const double> taus;
+  const Eigen::VectorXd& nu_hat;
+  const Eigen::MatrixXd& omega;    // V̂⁻¹ (the J-test's weights)
+  std::vector<Eigen::Index> held;  // canonical parameters held fixed (at a bound, absorbed)
+  int max_iterations;
+};
+// In both checks a GM's β is kept at βΔt ≤ max(2, 1.5 β̂Δt): otherwise a GM freed by the check
+// turns into white noise and trades with the WN (a flat direction absorb_degenerate_gms() already
+// resolves), and every WN + GM model would look weakly identified.
+
+struct Removal {
+  std::size_t component = 0;  // canonical index
+  double increase = 0.0;      // min T with the component at zero − min T
+  double critical = 0.0;      // χ²_{p_k, 1−α}
+};
+
+// Components (not held, not DR: a drift's size is a one-sided question with its own interval)
+// whose removal raises min T by less than its χ² critical value. t_min: min T of the full model.
+std::vector<Removal> removable_components(const CriterionInput& in, double t_min, double alpha);
+
+struct ProfileInterval {
+  double low = 0.0, high = 0.0;
+  bool low_open = false;   // the criterion stayed below the cut to the edge of the search
+  bool high_open = false;  // (the parameter is not bounded on that side at this N)
+};
+
+// Profile intervals at 1 − alpha of the canonical parameters `params`; step_u: a scale for the
+// first step on the transformed scale (the Wald standard error there, or NaN). t_min is updated
+// when the profile finds a lower criterion than the one passed.
+std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
+                                               const std::vector<Eigen::Index>& params,
+                                               const Eigen::VectorXd& step_u, double alpha,
+                                               double& t_min);
+
+}  // namespace latent::gmwm::detail
