@@ -47,6 +47,9 @@ int run_command_line(int argc, const char* const* argv) {
   } catch (const latent::IoError& e) {
     fmt::print(stderr, "latent: error: {}\n", e.what());
     return exit_bad_input;
+  } catch (const StrictGrade& e) {
+    fmt::print(stderr, "latent: strict: {}\n", e.what());
+    return e.code();
   } catch (const EstimationFailed& e) {
     fmt::print(stderr, "latent: estimation failed: {}\n", e.what());
     return exit_estimation_failed;

@@ -42,6 +42,7 @@ struct FitArgs {
   std::string rostopic = "/imu0";
   std::string model_out;
   int threads = 0;
+  bool strict = false;
 };
 
 gmwm::Options gmwm_options(const FitArgs& a) {
@@ -268,6 +269,23 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
     }
   };
   emit_or_fail(out, j, csv, table, failure);
+  if (a.strict) {
+    int grade = 0;
+    std::string which;
+    for (const auto& fc : fits) {
+      const int g = fc.strict_grade();
+      if (g > grade) {
+        grade = g;
+        which = "column '" + fc.column + "': " + std::string(to_string(fc.status));
+      }
+    }
+    if (grade == exit_strict_at_bound)
+      throw StrictGrade(grade, which +
+                                   ": a parameter at a bound (the others' intervals usable); "
+                                   "output written; exit 4");
+    if (grade == exit_strict_no_intervals)
+      throw StrictGrade(grade, which + ": intervals not usable; output written; exit 5");
+  }
 }
 
 }  // namespace
@@ -323,6 +341,12 @@ void register_fit_command(CLI::App& app) {
       ->check(file_name());
   cmd->add_option("--threads", a->threads, "OpenMP threads for the bootstrap (0 = all, ≤ 1024)")
       ->check(integer_in(0, 1024));
+  cmd->add_flag(
+      "--strict", a->strict,
+      "Grade the fits in the exit code: 0 only if every column is ok, 4 if a parameter "
+      "is at a bound and the others' intervals are usable, 5 if intervals are not usable "
+      "(not_positive_definite, weakly_identified, ...); the output is written in all three "
+      "cases");
   add_output_args(*cmd, *out, "the fits");
   cmd->callback([in, a, out] { run(*in, *a, *out); });
 }

@@ -94,7 +94,9 @@ nlohmann::json params_json(const std::vector<ParamRow>& ps) {
       e["se"] = p.se;
       e["ci_low"] = p.lo;
       e["ci_high"] = p.hi;
+      e["interval"] = p.profile ? "profile" : "wald";
     }
+    e["identified"] = p.identified;
     j.push_back(e);
   }
   return j;
@@ -171,6 +173,16 @@ std::optional<double> ColumnFit::random_walk_density() const {
   return std::nullopt;
 }
 
+int ColumnFit::strict_grade() const {
+  if (status == Status::ok) return 0;
+  if (status != Status::at_bound) return 5;
+  for (const auto& p : params) {
+    if (p.at_bound) continue;
+    if (!p.has_ci || !p.identified || !std::isfinite(p.lo) || !std::isfinite(p.hi)) return 5;
+  }
+  return 4;
+}
+
 std::string ColumnFit::status_text() const {
   std::string s(to_string(status));
   if (!message.empty()) s += " (" + message + ")";
@@ -191,7 +203,7 @@ ColumnFit from_gmwm(const Series& s, const gmwm::Fit& f) {
   for (std::size_t k = 0; k < f.parameters.size(); ++k) {
     const auto& p = f.parameters[k];
     c.params.push_back({p.name, k < units.size() ? units[k] : p.unit, p.value, p.se, p.ci_low,
-                        p.ci_high, ci, p.at_bound});
+                        p.ci_high, ci, p.at_bound, p.identified, p.profile});
   }
   const auto lab = component_labels(f.model);
   for (const auto& e : f.engineering)
@@ -330,8 +342,8 @@ void print_fit(const ColumnFit& f, double confidence) {
   const std::string pct = num(100 * confidence, 4) + " % interval";
   TextTable t({"parameter (per sample)", "value", "unit", "SE", pct, ""});
   for (const auto& p : f.params) {
-    t.add_row({p.name + (p.at_bound ? " (at bound)" : ""), num(p.value), p.unit,
-               p.has_ci ? num(p.se, 3) : "-", p.has_ci ? num(p.lo) : "-",
+    t.add_row({p.name + (p.at_bound ? " (at bound)" : (p.identified ? "" : " (not identified)")),
+               num(p.value), p.unit, p.has_ci ? num(p.se, 3) : "-", p.has_ci ? num(p.lo) : "-",
                p.has_ci ? num(p.hi) : ""});
   }
   t.print();

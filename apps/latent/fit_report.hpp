@@ -19,6 +19,8 @@ struct ParamRow {
   double value = 0, se = 0, lo = 0, hi = 0;
   bool has_ci = false;
   bool at_bound = false;
+  bool identified = true;  // false: the data do not bound it at this N (weakly_identified)
+  bool profile = false;    // lo/hi is a profile interval
 };
 
 struct EngRow {
@@ -45,6 +47,10 @@ struct ColumnFit {
     return status == Status::not_converged || status == Status::numerical_failure;
   }
   std::string status_text() const;
+  // Grade for `fit --strict` (README, exit codes): 0 ok; 4 at a bound with a usable interval for
+  // every other parameter; 5 no usable intervals (not positive definite, weakly identified, a
+  // free parameter without a finite interval, or intervals not computed).
+  int strict_grade() const;
 };
 
 // Labels of a model's components: "WN", "GM[1]", "GM[2]" (index only where a code repeats).

@@ -189,6 +189,62 @@ void absorb_and_refit(process::Model& m, const std::vector<double>& taus,
   }
 }
 
+// A GM absorbed into the WN is a free component again: the start that made it mimic the white
+// noise may have kept it from a slow correlation the record does show (WN + RW + 2 GM at N = 2²⁰:
+// the absorbed fit put the slow GM's share into the RW, objective 11.56 against 11.48 from a start
+// at the truth). Restart it at slow correlation times across the fitted scales (β = 2f/τ_j, its
+// WV a tenth of ν̂_j there), the others where they are, and keep a lower objective; the result is
+// screened for degeneracies again.
+void revive_absorbed_gms(process::Model& m, const std::vector<double>& taus,
+                         const Eigen::VectorXd& nu_hat, const Eigen::VectorXd& se,
+                         const Eigen::MatrixXd& omega, const Eigen::MatrixXd& R, int max_iterations,
+                         double drift_sign, detail::OptimiseResult& result,
+                         std::vector<detail::Absorbed>& absorbed) {
+  double best = weighted_objective(nu_hat, m.wavelet_variance(taus), omega);
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    if (m[k].code() != "GM" || !m[k].has_values() ||
+        m[k].values()(1) > 1e3 * detail::kAbsorbedVariance) {
+      continue;
+    }
+    const auto into = std::find_if(absorbed.begin(), absorbed.end(), [&](const auto& a) {
+      return a.gm == k && a.into != k && m[a.into].code() == "WN";
+    });
+    if (into == absorbed.end()) continue;
+    process::Model best_m;
+    detail::OptimiseResult best_res;
+    std::vector<detail::Absorbed> best_abs;
+    bool improved = false;
+    for (std::size_t j = taus.size() / 3; j < taus.size(); j += 2) {
+      process::Model trial(m);
+      Eigen::VectorXd v(2);
+      v(0) = 2.0 * m.rate_hz() / taus[j];
+      v(1) = 0.1 * nu_hat(static_cast<Eigen::Index>(j));
+      trial[k].set_values(v);
+      Eigen::VectorXd w = trial[into->into].values();  // give back the variance it had absorbed
+      w(0) = std::max(w(0) - into->variance, 0.5 * w(0));
+      trial[into->into].set_values(w);
+      auto res =
+          detail::optimise(trial, taus, nu_hat, R, max_iterations, detail::held_parameters(trial));
+      if (!res.usable) continue;
+      std::vector<detail::Absorbed> abs;
+      absorb_and_refit(trial, taus, nu_hat, se, omega, R, max_iterations, drift_sign, res, abs);
+      const double f = weighted_objective(nu_hat, trial.wavelet_variance(taus), omega);
+      if (f < best * (1 - 1e-9) && trial[k].values()(1) > 1e3 * detail::kAbsorbedVariance) {
+        best = f;
+        best_m = std::move(trial);
+        best_res = res;
+        best_abs = std::move(abs);
+        improved = true;
+      }
+    }
+    if (!improved) continue;
+    m = std::move(best_m);
+    result = best_res;
+    absorbed.erase(into);
+    absorbed.insert(absorbed.end(), best_abs.begin(), best_abs.end());
+  }
+}
+
 // Re-indexes absorption records after m.canonical_order() (perm = m.canonical_permutation()).
 void reindex(std::vector<detail::Absorbed>& absorbed, const std::vector<std::size_t>& perm) {
   auto pos = [&](std::size_t k) {
@@ -420,6 +476,10 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
     t0 = Clock::now();
     absorb_and_refit(best, taus, nu_hat, se, omega, R, opt.max_iterations, drift_sign, best_res,
                      absorbed);
+    revive_absorbed_gms(best, taus, nu_hat, se, omega, R, opt.max_iterations, drift_sign, best_res,
+                        absorbed);
+    reindex(absorbed, best.canonical_permutation());
+    best = best.canonical_order();
     out.timings.optimise += seconds_since(t0);
   }
   out.objective = weighted_objective(nu_hat, best.wavelet_variance(taus), omega);

@@ -124,7 +124,9 @@ std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
       auto& pts = side < 0 ? curve.first : curve.second;
       process::Model m(in.fitted);
       const double s = step_u.size() > c ? step_u(c) : std::numeric_limits<double>::quiet_NaN();
-      double h = std::isfinite(s) && s > 0 ? std::clamp(0.5 * s, 0.02, 2.0) : 0.25;
+      // Half a Wald SE first (the profile of a well-identified parameter crosses after a few
+      // steps), growing by 1.5 per step so that a flat profile reaches the search limit in ~20.
+      double h = std::isfinite(s) && s > 0 ? std::clamp(0.5 * s, 1e-8, 2.0) : 0.25;
       double u = u0(c);
       double u_max = kInf;  // a GM's β: up to the white-noise bound, then open
       for (const auto& q : bounds)
@@ -163,9 +165,13 @@ std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
       double bound_u = 0.0;
       for (const auto& q : pts) {
         if (q.t - t_min > cut) {
-          // Linear interpolation of the crossing between the last point inside and this one.
-          const double f =
-              std::isfinite(q.t) && q.t > prev_t ? (t_min + cut - prev_t) / (q.t - prev_t) : 0.0;
+          // Crossing between the last point inside and this one, interpolated linearly in the
+          // signed root r = √(T − T_min), which is linear in u where the profile is quadratic (a
+          // linear interpolation of T itself put the bound of a precise WN at a seventh of its
+          // distance).
+          const double r0 = std::sqrt(std::max(prev_t - t_min, 0.0));
+          const double r1 = std::isfinite(q.t) ? std::sqrt(q.t - t_min) : kInf;
+          const double f = std::isfinite(r1) && r1 > r0 ? (std::sqrt(cut) - r0) / (r1 - r0) : 0.0;
           bound_u = prev_u + std::clamp(f, 0.0, 1.0) * (q.u - prev_u);
           crossed = true;
           break;
