@@ -34,8 +34,9 @@
 //  asymptotic intervals are only asymptotically at 95 %: a rejection means the finite-N coverage
 //  is off by more than the Monte Carlo error at this n (false alarm ≤ 1 % family-wise).
 //  Reported, not asserted, per (model, N): status counts, median |σ̂²_WN/σ²_WN − 1|, coverage of
-//  each parameter over ok fits and over weakly_identified fits (only parameters with
-//  identified == true), and how many parameter estimates were flagged not identified.
+//  each parameter over ok fits, over weakly_identified fits (only parameters with
+//  identified == true) and over at_bound fits, and how many parameter estimates were flagged not
+//  identified.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -235,8 +236,9 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
                "other | median \\|σ̂²_WN/σ²_WN − 1\\| | params not identified | mean s/fit |\n"
             << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   param_md << "| model | N | parameter | truth | coverage, ok fits | coverage, weakly_identified "
-              "fits (identified params) | not identified | NaN interval (all fits) |\n"
-           << "|---|---|---|---|---|---|---|---|\n";
+              "fits (identified params) | coverage, at_bound fits | not identified | NaN interval (all "
+              "fits) |\n"
+           << "|---|---|---|---|---|---|---|---|---|\n";
 
   for (int c = 0; c < kCaseCount; ++c) {
     const auto truth = truth_by_fitted_name(kCases[c]);
@@ -247,7 +249,8 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
       double secs = 0;
       const auto names = Model::parse(kCases[c].model).parameter_names();
       std::vector<int> ok_n(names.size()), ok_cov(names.size()), wi_n(names.size()),
-          wi_cov(names.size()), ni_count(names.size()), nan_count(names.size());
+          wi_cov(names.size()), ab_n(names.size()), ab_cov(names.size()), ni_count(names.size()),
+          nan_count(names.size());
       for (int r = 0; r < R; ++r) {
         const auto& rep = reps[static_cast<std::size_t>((c * 2 + ni) * R + r)];
         secs += rep.seconds;
@@ -275,6 +278,9 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
           } else if (rep.status == Status::weakly_identified && rep.identified[i]) {
             ++wi_n[i];
             wi_cov[i] += covered;
+          } else if (rep.status == Status::at_bound) {
+            ++ab_n[i];
+            ab_cov[i] += covered;
           }
         }
       }
@@ -295,7 +301,8 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
       for (std::size_t i = 0; i < names.size(); ++i) {
         param_md << "| " << kCases[c].label << " | " << nlabel << " | " << names[i] << " | "
                  << fmt(truth.at(names[i])) << " | " << frac(ok_cov[i], ok_n[i]) << " | "
-                 << frac(wi_cov[i], wi_n[i]) << " | " << ni_count[i] << " | " << nan_count[i]
+                 << frac(wi_cov[i], wi_n[i]) << " | " << frac(ab_cov[i], ab_n[i]) << " | "
+                 << ni_count[i] << " | " << nan_count[i]
                  << " |\n";
       }
     }
