@@ -174,6 +174,8 @@ std::optional<double> ColumnFit::random_walk_density() const {
 }
 
 int ColumnFit::strict_grade() const {
+  for (const auto& p : params)
+    if (!p.has_ci) return 5;  // --ci none: no interval to use
   if (status == Status::ok) return 0;
   if (status != Status::at_bound) return 5;
   for (const auto& p : params) {

@@ -193,8 +193,9 @@ void absorb_and_refit(process::Model& m, const std::vector<double>& taus,
 // noise may have kept it from a slow correlation the record does show (WN + RW + 2 GM at N = 2²⁰:
 // the absorbed fit put the slow GM's share into the RW, objective 11.56 against 11.48 from a start
 // at the truth). Restart it at slow correlation times across the fitted scales (β = 2f/τ_j, its
-// WV a tenth of ν̂_j there), the others where they are, and keep a lower objective; the result is
-// screened for degeneracies again.
+// WV a tenth of ν̂_j there), the others where they are, and keep a lower objective (the estimator
+// is the argmin; a GM the data do not need is then caught by the weak-identification check); the
+// result is screened for degeneracies again.
 void revive_absorbed_gms(process::Model& m, const std::vector<double>& taus,
                          const Eigen::VectorXd& nu_hat, const Eigen::VectorXd& se,
                          const Eigen::MatrixXd& omega, const Eigen::MatrixXd& R, int max_iterations,

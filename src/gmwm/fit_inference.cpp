@@ -64,6 +64,21 @@ double dv_du(double v, process::Domain d) {
   return 1;
 }
 
+// The edge of a domain (the limit of u → ±∞).
+double domain_edge(process::Domain d, bool upper) {
+  switch (d) {
+    case process::Domain::positive:
+      return upper ? std::numeric_limits<double>::infinity() : 0.0;
+    case process::Domain::correlation:
+      return upper ? 1.0 : -1.0;
+    case process::Domain::unit:
+      return upper ? 1.0 : 0.0;
+    case process::Domain::real:
+      break;
+  }
+  return upper ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+}
+
 std::string substitute_unit(std::string u, const std::string& unit) {
   if (unit.empty()) return u;
   const std::string diamond = "◇";
@@ -479,9 +494,32 @@ void infer(const InferenceInput& in, Fit& out) {
       if (d == process::Domain::positive && !(pe.ci_high <= 100 * pe.ci_low)) wide = true;
       profiled.push_back(c);
     }
-    if ((!removable.empty() || wide) && !profiled.empty()) {
-      double t_cut = t_min;
-      const auto prof = profile_intervals(crit, profiled, step_u, in.opt.alpha, t_cut);
+    // Other minima of T within the 1-D cut whose parameters leave the Wald intervals.
+    const double cut1 = chi2_quantile(1 - in.opt.alpha, 1.0);
+    auto explored = explore_gm_scales(crit);
+    double t_cut = t_min;
+    for (const auto& e : explored) t_cut = std::min(t_cut, e.t);
+    bool other_minimum = false;
+    for (const auto& e : explored) {
+      if (!(e.t - t_cut <= cut1)) continue;
+      for (Eigen::Index i = 0; i < p; ++i) {
+        const auto c = pmap[static_cast<std::size_t>(i)];
+        const auto& pe = out.parameters[static_cast<std::size_t>(i)];
+        if (std::find(profiled.begin(), profiled.end(), c) == profiled.end()) continue;
+        if (!(e.theta(c) >= pe.ci_low && e.theta(c) <= pe.ci_high)) other_minimum = true;
+      }
+    }
+    if ((!removable.empty() || wide || other_minimum) && !profiled.empty()) {
+      const auto prof = profile_intervals(crit, profiled, step_u, in.opt.alpha, t_cut, &explored);
+      // A component whose removal stays inside the 1-D cut (χ²₁) is compatible with zero: its
+      // variances' intervals start at 0, and its other parameters (β, φ) are then unconstrained,
+      // since with a zero variance any value fits: the projection of the confidence set is the
+      // whole domain (a local profile from the estimate would claim a range it cannot support).
+      std::vector<bool> compatible_with_zero(user.size(), false);
+      for (const auto& r : removable) {
+        for (std::size_t u = 0; u < user.size(); ++u)
+          if (cmap[u] == r.component && r.increase < cut1) compatible_with_zero[u] = true;
+      }
       std::string unbounded;
       for (std::size_t q = 0; q < profiled.size(); ++q) {
         Eigen::Index i = 0;
@@ -494,10 +532,41 @@ void infer(const InferenceInput& in, Fit& out) {
         pe.ci_high = prof[q].high;
         pe.se = kNaN;  // the profile interval is not a ± SE interval
         pe.profile = true;
-        const bool open = prof[q].low_open || prof[q].high_open;
+        bool open = prof[q].low_open || prof[q].high_open;
+        // Every explored point inside the cut belongs to the confidence set: its value of this
+        // parameter is in the profile interval (another minimum makes the interval their hull).
+        for (const auto& e : explored) {
+          if (!(e.t - t_cut <= cut1)) continue;
+          pe.ci_low = std::min(pe.ci_low, e.theta(profiled[q]));
+          pe.ci_high = std::max(pe.ci_high, e.theta(profiled[q]));
+        }
+        // The reported interval contains the estimate (the profile is centred on the minimiser
+        // of T, which the estimate with another Ω need not be).
+        pe.ci_low = std::min(pe.ci_low, pe.value);
+        pe.ci_high = std::max(pe.ci_high, pe.value);
+        if (compatible_with_zero[k]) {
+          if (d == process::Domain::positive &&
+              user[k].parameter_info()[static_cast<std::size_t>(i - off[k])].name != "beta") {
+            pe.ci_low = 0.0;
+          } else {
+            pe.ci_low = domain_edge(d, false);
+            pe.ci_high = domain_edge(d, true);
+          }
+          open = true;
+        }
         const bool span = d == process::Domain::positive && !(pe.ci_high <= 100 * pe.ci_low);
         if (open || span) {
           pe.identified = false;
+          // A correlation parameter (β, φ) the data do not bound: its profile from this optimum
+          // only shows where the criterion stays flat nearby, and another valley (the slow GM
+          // the RW took over) can lie outside it; say what is known, nothing.
+          const bool variance =
+              d == process::Domain::positive &&
+              user[k].parameter_info()[static_cast<std::size_t>(i - off[k])].name != "beta";
+          if (!variance) {
+            pe.ci_low = domain_edge(d, false);
+            pe.ci_high = domain_edge(d, true);
+          }
           unbounded += (unbounded.empty() ? "" : ", ") + pe.name + " [" + sci(pe.ci_low) + ", " +
                        sci(pe.ci_high) + "]";
         }
@@ -512,6 +581,8 @@ void infer(const InferenceInput& in, Fit& out) {
                sci(r.critical) + ")";
       }
       if (wide && why.empty()) why = "a Wald interval spans more than two decades";
+      if (other_minimum && why.empty())
+        why = "the criterion has another minimum within its χ²₁ cut, outside the Wald intervals";
       const std::string text =
           "weakly identified at N = " + std::to_string(in.wv.n) + ": " + why +
           (unbounded.empty() ? "" : "; not identified at this N: " + unbounded) +

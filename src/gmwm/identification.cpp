@@ -64,7 +64,7 @@ UpperBounds gm_beta_bounds(const process::Model& m) {
   UpperBounds out;
   for (std::size_t k = 0; k < m.size(); ++k) {
     if (m[k].code() != "GM" || !m[k].has_values()) continue;
-    const double beta_max = std::max(2.0 * m[k].rate_hz(), 1.5 * m[k].values()(0));
+    const double beta_max = std::max(0.5 * m[k].rate_hz(), 1.5 * m[k].values()(0));
     out.emplace_back(static_cast<Eigen::Index>(m.parameter_offset(k)), std::log(beta_max));
   }
   return out;
@@ -104,10 +104,35 @@ std::vector<Removal> removable_components(const CriterionInput& in, double t_min
   return out;
 }
 
+std::vector<Explored> explore_gm_scales(const CriterionInput& in) {
+  std::vector<Explored> out;
+  const Eigen::MatrixXd R = residual_matrix(in.omega);
+  const process::Model& m0 = in.fitted;
+  for (std::size_t k = 0; k < m0.size(); ++k) {
+    if (m0[k].code() != "GM" || !m0[k].has_values()) continue;
+    const auto off = static_cast<Eigen::Index>(m0.parameter_offset(k));
+    if (std::find(in.held.begin(), in.held.end(), off) != in.held.end()) continue;
+    for (std::size_t j = 0; j < in.taus.size(); j += 2) {
+      process::Model trial(m0);
+      Eigen::VectorXd v(2);
+      v(0) = 2.0 * m0.rate_hz() / in.taus[j];
+      v(1) = 0.1 * in.nu_hat(static_cast<Eigen::Index>(j));
+      trial[k].set_values(v);
+      const auto res =
+          optimise(trial, in.taus, in.nu_hat, R, in.max_iterations, in.held, gm_beta_bounds(trial));
+      if (!res.usable) continue;
+      // In canonical order (several GMs by φ descending), as the centre: a restarted GM that
+      // swapped roles with another is the same fit, not another minimum.
+      out.push_back({trial.canonical_order().values(), criterion(trial, in)});
+    }
+  }
+  return out;
+}
+
 std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
                                                const std::vector<Eigen::Index>& params,
                                                const Eigen::VectorXd& step_u, double alpha,
-                                               double& t_min) {
+                                               double& t_min, std::vector<Explored>* explored) {
   const Eigen::MatrixXd R = residual_matrix(in.omega);
   const double cut = chi2_quantile(1 - alpha, 1.0);
   const Eigen::VectorXd u0 = in.fitted.to_unconstrained();
@@ -148,6 +173,7 @@ std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
         const auto res = optimise(m, in.taus, in.nu_hat, R, in.max_iterations, fixed, b);
         const double t = res.usable ? criterion(m, in) : kInf;
         pts.push_back({u, t});
+        if (explored && std::isfinite(t)) explored->push_back({m.canonical_order().values(), t});
         if (t < t_min) t_min = t;
         if (!(t - t_min <= cut + 1.0)) break;  // safely outside (or unusable)
       }

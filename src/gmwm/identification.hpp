@@ -29,7 +29,7 @@ struct CriterionInput {
   std::vector<Eigen::Index> held;  // canonical parameters held fixed (at a bound, absorbed)
   int max_iterations;
 };
-// In both checks a GM's β is kept at βΔt ≤ max(2, 1.5 β̂Δt): otherwise a GM freed by the check
+// In both checks a GM's β is kept at βΔt ≤ max(0.5, 1.5 β̂Δt) (φ ≥ 0.61): otherwise a GM freed by the check
 // turns into white noise and trades with the WN (a flat direction absorb_degenerate_gms() already
 // resolves), and every WN + GM model would look weakly identified.
 
@@ -43,6 +43,19 @@ struct Removal {
 // whose removal raises min T by less than its χ² critical value. t_min: min T of the full model.
 std::vector<Removal> removable_components(const CriterionInput& in, double t_min, double alpha);
 
+// A point the checks evaluated: the parameters (canonical) and the criterion there.
+struct Explored {
+  Eigen::VectorXd theta;
+  double t = 0.0;
+};
+
+// Other minima of T: each free GM restarted at β = 2f/τ_j for every other fitted level (its WV a
+// tenth of ν̂_j there), the other components where they are, everything free re-optimised. A GM
+// fitted at the wrong scale (the record's noise fitted at short scales while a weak slow
+// correlation goes unseen) has another minimum within the χ² cut of this one; the local sandwich
+// and profile cannot see it.
+std::vector<Explored> explore_gm_scales(const CriterionInput& in);
+
 struct ProfileInterval {
   double low = 0.0, high = 0.0;
   bool low_open = false;   // the criterion stayed below the cut to the edge of the search
@@ -55,6 +68,7 @@ struct ProfileInterval {
 std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
                                                const std::vector<Eigen::Index>& params,
                                                const Eigen::VectorXd& step_u, double alpha,
-                                               double& t_min);
+                                               double& t_min,
+                                               std::vector<Explored>* explored = nullptr);
 
 }  // namespace latent::gmwm::detail

@@ -223,6 +223,7 @@ TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
       {"4", "fit {const.csv} --rate 1 --model WN --method mle -o {new.json}", 2, "constant series"},
       {"4", "fit {const.csv} --rate 1 --model WN --method em -o {new.json}", 2, "constant series"},
       {"4", "fit {const.csv} --rate 1 --model WN -o {new.json}", 2, "constant"},
+      {"4", "fit {const.csv} --rate 1 --model WN --strict -o {new.json}", 2, "constant"},
       // 6. Robust efficiencies outside the range where the estimator is defined.
       {"6", "fit {w.csv} --rate 1 --model WN --robust --eff 0.01", 1,
        "expected a number in [0.05, 0.99]"},
@@ -512,6 +513,50 @@ TEST_F(CliContract, EveryWeightsValueFits) {
     const auto col = nlohmann::json::parse(r.out)["columns"][0];
     EXPECT_NEAR(col["parameters"][0]["value"].get<double>(), 1e-4, 1e-5) << w;
   }
+}
+
+// fit --strict grades the fits in the exit code (README: 0 ok; 4 at a bound, the others' intervals
+// usable; 5 intervals not usable) and writes the output in all three cases; bad input stays 2.
+TEST_F(CliContract, StrictGradesTheFit) {
+  const fs::path dir = scratch_->path();
+  // Issue 17's weakly identified reproducer: WN + RW + slow GM at N = 2^17, seed 59.
+  auto r = run_cli(
+      "simulate --model 'WN(sigma2=3e-6)+RW(gamma2=1e-13)+GM(beta=0.01,sigma2_gm=2.12e-8)'"
+      " --rate 100 --n 131072 --seed 59 -o " +
+          (dir / "weak.npy").string(),
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  struct Graded {
+    std::string args;
+    int exit_code;
+    std::string status;
+  };
+  const std::vector<Graded> cases = {
+      {path("w.csv") + " --rate 1 --model WN", 0, "ok"},
+      {path("w.csv") + " --rate 1 --model WN --ci none", 5, "ok"},
+      // A GM on pure white noise is absorbed into the WN: at a bound, WN's interval usable.
+      {path("w.csv") + " --rate 1 --model WN+GM", 4, "at_bound"},
+      {"'" + (dir / "weak.npy").string() + "' --rate 100 --model WN+RW+GM", 5, "weakly_identified"},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = dir / "graded.json";
+    fs::remove(out);
+    r = run_cli("fit " + c.args + " --strict -o '" + out.string() + "'", dir);
+    SCOPED_TRACE("latent fit " + c.args + " --strict\nstderr: " + r.err);
+    EXPECT_EQ(r.exit_code, c.exit_code);
+    ASSERT_TRUE(fs::exists(out)) << "the output is written whatever the grade";
+    const auto j = nlohmann::json::parse(read_file(out));
+    EXPECT_EQ(j["columns"][0]["status"], c.status);
+    if (c.exit_code != 0) {
+      EXPECT_NE(r.err.find("latent: strict: "), std::string::npos);
+    }
+    // Without --strict the same fit exits 0.
+    EXPECT_EQ(run_cli("fit " + c.args + " -o '" + out.string() + "'", dir).exit_code, 0);
+  }
+  // Bad input and usage keep their codes under --strict.
+  EXPECT_EQ(run_cli("fit " + path("const.csv") + " --rate 1 --model WN --strict", dir).exit_code,
+            2);
+  EXPECT_EQ(run_cli("fit " + path("w.csv") + " --rate 1 --model WN --strict=2", dir).exit_code, 1);
 }
 
 // -o - prints on standard output and writes no file.

@@ -91,8 +91,11 @@ void expect_covers(const latent::gmwm::ParameterEstimate& p, double truth) {
 TEST(GmwmDegenerate, GmOnPureWhiteNoiseIsAtBound) {
   const auto x = simulate("WN(sigma2=1)", 1 << 15, 1);
   const auto f = latent::gmwm::fit(x, Model::parse("WN+GM"), optimal(), 1.0);
-  EXPECT_EQ(f.status, Status::at_bound) << f.message;
-  EXPECT_TRUE(param(f, "GM.beta").at_bound || param(f, "GM.sigma2_gm").at_bound);
+  // At a bound (absorbed, negligible), or restarted slow where it fits a little of the noise and
+  // then flagged: the data do not need it (issue 17).
+  EXPECT_TRUE(f.status == Status::at_bound || f.status == Status::weakly_identified) << f.message;
+  EXPECT_TRUE(param(f, "GM.beta").at_bound || param(f, "GM.sigma2_gm").at_bound ||
+              !param(f, "GM.beta").identified);
   EXPECT_NE(f.message.find("GM"), std::string::npos) << f.message;
   expect_covers(param(f, "WN.sigma2"), 1.0);
   if (::testing::Test::HasFailure()) dump(f);
@@ -129,19 +132,19 @@ TEST(GmwmDegenerate, WhiteNoiseGmIsCountedInWn) {
   opt.use_start = true;
   const auto f =
       latent::gmwm::fit(x, Model::parse("WN(sigma2=0.4)+GM(beta=1000,sigma2_gm=0.6)"), opt, 1.0);
-  EXPECT_EQ(f.status, Status::at_bound) << f.message;
-  EXPECT_NE(f.message.find("GM: its WV differs from a white noise's"), std::string::npos)
-      << f.message;
-  EXPECT_NE(f.message.find("is counted in WN"), std::string::npos) << f.message;
-  EXPECT_TRUE(param(f, "GM.beta").at_bound);
-  EXPECT_LT(param(f, "GM.sigma2_gm").value, 1e-200);
+  // The white noise the GM carried is counted in WN. The emptied GM is then restarted at slow
+  // correlation times (any lower objective is kept), where it fits a little of the noise and is
+  // flagged as not needed; either way it no longer carries the white noise.
+  EXPECT_NE(f.status, Status::ok) << f.message;
+  const double gm_share_level1 = f.fitted_wv_components(0, 1) / f.fitted_wv(0);
+  EXPECT_LT(gm_share_level1, 0.01) << f.message;
+  EXPECT_TRUE(param(f, "GM.beta").at_bound || !param(f, "GM.beta").identified) << f.message;
   expect_covers(param(f, "WN.sigma2"), 1.0);
-  // Its SE is the one of WN alone: relative √(2/N) at N = 2^15 (the Haar WV's level 1 carries
-  // almost all the information), within 30 %.
-  EXPECT_NEAR(param(f, "WN.sigma2").se, std::sqrt(2.0 / (1 << 15)),
-              0.3 * std::sqrt(2.0 / (1 << 15)));
-  // ν(θ̂) is that of the WN alone.
-  EXPECT_LT((f.fitted_wv_components.col(1).array() / f.fitted_wv.array()).maxCoeff(), 1e-200);
+  // Its interval is the one of WN alone: ±1.96 √(2/N) relative at N = 2^15 (the Haar WV's level 1
+  // carries almost all the information), width within 30 % (a Wald or a profile interval).
+  const auto& wn = param(f, "WN.sigma2");
+  const double width = 2 * 1.96 * std::sqrt(2.0 / (1 << 15));
+  EXPECT_NEAR(wn.ci_high - wn.ci_low, width, 0.3 * width);
   if (::testing::Test::HasFailure()) dump(f);
 }
 
@@ -189,5 +192,181 @@ TEST(GmwmDegenerate, NegligibleDriftIsAtBoundNotAHugeInterval) {
     EXPECT_FALSE(param(f, n).at_bound) << n;
     EXPECT_TRUE(std::isfinite(param(f, n).ci_low) && std::isfinite(param(f, n).ci_high)) << n;
   }
+  if (HasFailure()) dump(f);
+}
+
+// Issue 17's reproducers: the series of `latent simulate --model TRUTH --rate 100 --n N --seed S`
+// (column 0 draws from Rng(S, 0)), fitted with the default options, as `latent fit --rate 100`.
+namespace {
+
+latent::gmwm::Fit fit_reproducer(const char* truth, std::size_t n, std::uint64_t seed,
+                                 const char* model) {
+  const auto x = simulate(truth, n, latent::Rng(seed, 0)());
+  return latent::gmwm::fit(x, Model::parse(model), Options{}, 100.0);
+}
+
+// The WN estimate within `rel` of the truth, with a finite interval that covers it.
+void expect_white_noise(const latent::gmwm::Fit& f, double truth, double rel) {
+  const auto& wn = param(f, "WN.sigma2");
+  EXPECT_NEAR(wn.value, truth, rel * truth);
+  EXPECT_FALSE(wn.at_bound);
+  EXPECT_TRUE(std::isfinite(wn.ci_low) && std::isfinite(wn.ci_high));
+  EXPECT_LE(wn.ci_low, truth);
+  EXPECT_GE(wn.ci_high, truth);
+  // A usable interval: a few percent wide at these N, not orders of magnitude.
+  EXPECT_LT(wn.ci_high, 1.1 * wn.ci_low);
+  EXPECT_NE(f.status, Status::not_converged) << f.message;
+  EXPECT_NE(f.status, Status::not_positive_definite) << f.message;
+  // Never the advice to drop the white noise.
+  EXPECT_EQ(f.message.find("WN: negligible"), std::string::npos) << f.message;
+}
+
+}  // namespace
+
+// The README's gyro at N = 2^20, seed 27: the fit moved 24 % of the WN into a GM at β = 4924 1/s
+// (βΔt = 49, below the old βΔt > 50 rule), not_positive_definite, no intervals.
+TEST(GmwmIdentifiability, FastGmNextToWhiteNoiseIsAbsorbed) {
+  const auto f = fit_reproducer("WN(sigma2=7.6e-7)+GM(beta=0.01,sigma2_gm=2.3e-9)+RW(gamma2=1e-12)",
+                                1 << 20, 27, "WN+GM+RW");
+  expect_white_noise(f, 7.6e-7, 0.01);
+  if (HasFailure()) dump(f);
+}
+
+// Two GMs at N = 2^17, seed 28: status ok with WN −28 % and a WN interval [8e-40, 6e28], one GM at
+// β = 450 1/s (βΔt = 4.5) carrying the rest of the white noise.
+TEST(GmwmIdentifiability, GmAtBetaDt45IsWhiteNoise) {
+  const auto f = fit_reproducer(
+      "WN(sigma2=1e-5)+GM(beta=0.5,sigma2_gm=1.47e-8)+GM(beta=0.02,sigma2_gm=1.47e-8)", 1 << 17, 28,
+      "WN+2*GM");
+  expect_white_noise(f, 1e-5, 0.02);
+  EXPECT_NE(f.status, Status::ok) << f.message;
+  EXPECT_NE(f.message.find("absorbed into WN"), std::string::npos) << f.message;
+  // The absorbed GM is held at a bound, both parameters; the other GM keeps finite intervals.
+  int absorbed = 0;
+  for (const char* gm : {"GM[1]", "GM[2]"}) {
+    const bool b = param(f, std::string(gm) + ".beta").at_bound;
+    if (b) {
+      ++absorbed;
+      EXPECT_TRUE(param(f, std::string(gm) + ".sigma2_gm").at_bound);
+    } else {
+      EXPECT_TRUE(std::isfinite(param(f, std::string(gm) + ".sigma2_gm").ci_high));
+    }
+  }
+  EXPECT_EQ(absorbed, 1);
+  if (HasFailure()) dump(f);
+}
+
+// N = 1e6, seed 8: WN 5e-15 with the advice "negligible at every fitted level; drop it" while a GM
+// at β = 650 1/s carried σ² 9.98e-5: a noise density of 7e-9 instead of 1e-3 per √Hz.
+TEST(GmwmIdentifiability, WhiteNoiseIsNotAdvisedAwayWhenAGmCarriesIt) {
+  const auto f =
+      fit_reproducer("WN(1e-4)+RW(1e-9)+GM(beta=0.01,sigma2_gm=1e-6)", 1000000, 8, "WN+RW+GM");
+  expect_white_noise(f, 1e-4, 0.01);
+  bool found = false;
+  for (const auto& e : f.engineering) {
+    if (e.name != "noise_density" || f.model[e.component].code() != "WN") continue;
+    found = true;
+    EXPECT_NEAR(e.value, 1e-3, 1e-5);  // √(σ²/f) = √(1e-4 / 100)
+  }
+  EXPECT_TRUE(found);
+  if (HasFailure()) dump(f);
+}
+
+// The same advice at N = 2^17, seed 30, on another model.
+TEST(GmwmIdentifiability, WhiteNoiseIsNotAdvisedAwaySmallRecord) {
+  const auto f = fit_reproducer("WN(sigma2=3e-6)+RW(gamma2=1e-13)+GM(beta=0.01,sigma2_gm=2.12e-8)",
+                                131072, 30, "WN+RW+GM");
+  expect_white_noise(f, 3e-6, 0.02);
+  if (HasFailure()) dump(f);
+}
+
+// N = 2e5, seed 9: not_converged after 500 iterations walking β of a white-noise GM.
+TEST(GmwmIdentifiability, FlatWhiteNoiseDirectionConverges) {
+  const auto f =
+      fit_reproducer("WN(1e-4)+RW(1e-9)+GM(beta=0.01,sigma2_gm=1e-6)", 200000, 9, "WN+RW+GM");
+  expect_white_noise(f, 1e-4, 0.02);
+  EXPECT_LT(f.diagnostics.iterations, 200) << f.diagnostics.termination;
+  if (HasFailure()) dump(f);
+}
+
+// A slow GM next to a RW at N = 2^17 (seed 59, typical of the 39 % of ok fits whose RW interval
+// missed the truth): the split is weakly identified; the status says so and names the parameters
+// the data do not bound; the intervals are profile intervals and cover.
+TEST(GmwmIdentifiability, SlowGmNextToRandomWalkIsWeaklyIdentified) {
+  const auto f = fit_reproducer("WN(sigma2=3e-6)+RW(gamma2=1e-13)+GM(beta=0.01,sigma2_gm=2.12e-8)",
+                                131072, 59, "WN+RW+GM");
+  EXPECT_EQ(f.status, Status::weakly_identified) << f.message;
+  EXPECT_NE(f.message.find("not identified at this N"), std::string::npos) << f.message;
+  const auto& rw = param(f, "RW.gamma2");
+  EXPECT_TRUE(rw.profile);
+  EXPECT_FALSE(rw.identified);
+  EXPECT_LE(rw.ci_low, 1e-13);
+  EXPECT_GE(rw.ci_high, 1e-13);
+  const auto& wn = param(f, "WN.sigma2");
+  EXPECT_TRUE(wn.identified);
+  EXPECT_LE(wn.ci_low, 3e-6);
+  EXPECT_GE(wn.ci_high, 3e-6);
+  // Not asserted: the GM's own intervals. On this series the fit puts the GM at β ≈ 1.1 1/s with
+  // the RW doing the slow GM's work, and the criterion's confidence set for β does not reach the
+  // true 0.01 (the Monte Carlo, gmwm_identifiability_mc_test.cpp, measures how often that happens).
+  if (HasFailure()) dump(f);
+}
+
+// Two GMs and a RW at N = 2^20, seed 24: a spurious β = 167 1/s with interval [5e-5, 5.5e8] and
+// RW [2.2e-13, 8.5e-13] excluding the true 1e-14, status ok. Now: the fast GM is white noise, is
+// restarted at other correlation times (lower objective), and the RW no longer carries the slow GM
+// with an interval that excludes the truth; the WN keeps an interval that covers.
+TEST(GmwmIdentifiability, SpuriousFastGmDoesNotPushTheSlowOneIntoTheRandomWalk) {
+  const auto f = fit_reproducer(
+      "WN(sigma2=3e-6)+RW(gamma2=1e-14)+GM(beta=0.1,sigma2_gm=2.12e-8)+GM(beta=0.002,sigma2_gm=2."
+      "12e-8)",
+      1 << 20, 24, "WN+RW+2*GM");
+  EXPECT_NE(f.status, Status::ok) << f.message;
+  EXPECT_NE(f.status, Status::not_converged) << f.message;
+  expect_white_noise(f, 3e-6, 0.005);
+  // Not asserted: the GMs' intervals. The fit places the two GMs at β ≈ 13 and 0.19 1/s (truth 0.1
+  // and 0.002) and says the criterion has another minimum within its cut; docs/validation.md has
+  // the coverage of such fits.
+  // The RW no longer carries the slow GM with an interval that excludes 1e-14.
+  const auto& rw = param(f, "RW.gamma2");
+  EXPECT_TRUE(rw.at_bound || rw.ci_low <= 1e-14) << rw.ci_low;
+  if (HasFailure()) dump(f);
+}
+
+// Without a WN in the model the GM that is white noise is reported as the white noise: β held at
+// the white-noise limit, its variance with an interval, a noise density among its quantities.
+TEST(GmwmIdentifiability, WhiteGmWithoutWnIsTheWhiteNoise) {
+  const auto x = simulate("WN(sigma2=1e-4)+RW(gamma2=1e-9)", 1 << 17, 5);
+  const auto f = latent::gmwm::fit(x, Model::parse("GM+RW"), Options{}, 100.0);
+  const auto& s2 = param(f, "GM.sigma2_gm");
+  EXPECT_TRUE(param(f, "GM.beta").at_bound);
+  EXPECT_FALSE(s2.at_bound);
+  EXPECT_LE(s2.ci_low, 1e-4);
+  EXPECT_GE(s2.ci_high, 1e-4);
+  EXPECT_LT(s2.ci_high, 1.1 * s2.ci_low);
+  // "it is this model's white noise" when the fit absorbed it, or "behaves as white noise" when the
+  // optimiser took β past the white-noise limit itself.
+  EXPECT_NE(f.message.find("white noise"), std::string::npos) << f.message;
+  bool nd = false;
+  for (const auto& e : f.engineering) {
+    if (e.name == "noise_density" && f.model[e.component].code() == "GM") {
+      nd = true;
+      EXPECT_LE(e.ci_low, 1e-3);
+      EXPECT_GE(e.ci_high, 1e-3);
+    }
+  }
+  EXPECT_TRUE(nd);
+  if (HasFailure()) dump(f);
+}
+
+// A GM whose WV is below one standard error everywhere is negligible, not white noise: it is
+// not "absorbed into WN" (that would report a variance the data do not show).
+TEST(GmwmIdentifiability, NegligibleGmIsNotCalledWhiteNoise) {
+  const auto x = simulate("WN(sigma2=1e-4)+RW(gamma2=1e-9)", 1 << 17, 6);
+  Options o;
+  o.use_start = true;
+  const auto f = latent::gmwm::fit(
+      x, Model::parse("WN(sigma2=1e-4)+RW(gamma2=1e-9)+GM(beta=1e-10,sigma2_gm=1e-21)"), o, 100.0);
+  EXPECT_EQ(f.message.find("absorbed into WN"), std::string::npos) << f.message;
   if (HasFailure()) dump(f);
 }

@@ -60,9 +60,9 @@ namespace {
 using latent::Status;
 using latent::process::Model;
 
-constexpr int kR = 20;          // CI replicates per (model, N)
-constexpr int kMinOk = 20;      // check 3 skips a kind with fewer ok intervals
-constexpr int kChecks = 5;      // checks 2 (1) and 3 (4 kinds)
+constexpr int kR = 20;                             // CI replicates per (model, N)
+constexpr int kMinOk = 20;                         // check 3 skips a kind with fewer ok intervals
+constexpr int kChecks = 5;                         // checks 2 (1) and 3 (4 kinds)
 constexpr double kAlphaTail = 0.01 / kChecks / 2;  // α'/2
 constexpr double kRate = 100.0;
 constexpr std::int64_t kNs[] = {std::int64_t{1} << 17, std::int64_t{1} << 20};
@@ -235,10 +235,11 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
   status_md << "| model | N | fits | ok | weakly_identified | at_bound | not_positive_definite | "
                "other | median \\|σ̂²_WN/σ²_WN − 1\\| | params not identified | mean s/fit |\n"
             << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  param_md << "| model | N | parameter | truth | coverage, ok fits | coverage, weakly_identified "
-              "fits (identified params) | coverage, at_bound fits | not identified | NaN interval (all "
-              "fits) |\n"
-           << "|---|---|---|---|---|---|---|---|---|\n";
+  param_md
+      << "| model | N | parameter | truth | coverage, ok fits | coverage, weakly_identified "
+         "fits (identified params) | coverage, at_bound fits | not identified | NaN interval (all "
+         "fits) |\n"
+      << "|---|---|---|---|---|---|---|---|---|\n";
 
   for (int c = 0; c < kCaseCount; ++c) {
     const auto truth = truth_by_fitted_name(kCases[c]);
@@ -290,8 +291,8 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
                          : wn_rel.size() % 2
                              ? wn_rel[wn_rel.size() / 2]
                              : 0.5 * (wn_rel[wn_rel.size() / 2 - 1] + wn_rel[wn_rel.size() / 2]);
-      const int other = R - st[Status::ok] - st[Status::weakly_identified] -
-                        st[Status::at_bound] - st[Status::not_positive_definite];
+      const int other = R - st[Status::ok] - st[Status::weakly_identified] - st[Status::at_bound] -
+                        st[Status::not_positive_definite];
       const std::string nlabel = ni == 0 ? "2^17" : "2^20";
       status_md << "| " << kCases[c].label << " | " << nlabel << " | " << R << " | "
                 << st[Status::ok] << " | " << st[Status::weakly_identified] << " | "
@@ -302,8 +303,7 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
         param_md << "| " << kCases[c].label << " | " << nlabel << " | " << names[i] << " | "
                  << fmt(truth.at(names[i])) << " | " << frac(ok_cov[i], ok_n[i]) << " | "
                  << frac(wi_cov[i], wi_n[i]) << " | " << frac(ab_cov[i], ab_n[i]) << " | "
-                 << ni_count[i] << " | " << nan_count[i]
-                 << " |\n";
+                 << ni_count[i] << " | " << nan_count[i] << " |\n";
       }
     }
   }
@@ -318,8 +318,8 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
      << " two-sided) | result |\n|---|---|---|---|---|\n";
   const auto [wlo, whi] = binomial_band(wn_all_n);
   const bool wn_pass = wn_all_cov >= wlo && wn_all_cov <= whi;
-  md << "| 2. WN σ², all fits | " << wn_all_n << " | " << frac(wn_all_cov, wn_all_n) << " | "
-     << wlo << ".." << whi << " | " << (wn_pass ? "pass" : "FAIL") << " |\n";
+  md << "| 2. WN σ², all fits | " << wn_all_n << " | " << frac(wn_all_cov, wn_all_n) << " | " << wlo
+     << ".." << whi << " | " << (wn_pass ? "pass" : "FAIL") << " |\n";
   bool kind_pass[kKinds];
   for (int k = 0; k < kKinds; ++k) {
     kind_pass[k] = true;
@@ -339,8 +339,8 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
   if (const char* path = std::getenv("LATENT_IDENT_MC_TABLE")) std::ofstream(path) << md.str();
 
   EXPECT_EQ(bad_status, 0) << bad.str();
-  EXPECT_TRUE(wn_pass) << "WN coverage over all fits " << wn_all_cov << "/" << wn_all_n
-                       << ", band " << wlo << ".." << whi;
+  EXPECT_TRUE(wn_pass) << "WN coverage over all fits " << wn_all_cov << "/" << wn_all_n << ", band "
+                       << wlo << ".." << whi;
   for (int k = 0; k < kKinds; ++k) {
     EXPECT_TRUE(kind_pass[k]) << kKindNames[k] << " coverage over ok fits " << kind_cov[k] << "/"
                               << kind_n[k] << ", band " << binomial_band(kind_n[k]).first << ".."
