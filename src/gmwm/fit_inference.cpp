@@ -511,14 +511,15 @@ void infer(const InferenceInput& in, Fit& out) {
     }
     if ((!removable.empty() || wide || other_minimum) && !profiled.empty()) {
       const auto prof = profile_intervals(crit, profiled, step_u, in.opt.alpha, t_cut, &explored);
-      // A component whose removal stays inside the 1-D cut (χ²₁) is compatible with zero: its
-      // variances' intervals start at 0, and its other parameters (β, φ) are then unconstrained,
-      // since with a zero variance any value fits: the projection of the confidence set is the
-      // whole domain (a local profile from the estimate would claim a range it cannot support).
+      // A removable component is compatible with zero: its variances' intervals start at 0, and
+      // its other parameters (β, φ) are then unconstrained, since with a zero variance any value
+      // fits: the projection of the confidence set is the whole domain (a local profile from the
+      // estimate would claim a range it cannot support). For a GM the removal test's critical
+      // value exceeds the 1-D cut (its β is not identified without it), which is the point.
       std::vector<bool> compatible_with_zero(user.size(), false);
       for (const auto& r : removable) {
         for (std::size_t u = 0; u < user.size(); ++u)
-          if (cmap[u] == r.component && r.increase < cut1) compatible_with_zero[u] = true;
+          if (cmap[u] == r.component) compatible_with_zero[u] = true;
       }
       std::string unbounded;
       for (std::size_t q = 0; q < profiled.size(); ++q) {

@@ -40,7 +40,11 @@ struct Removal {
 };
 
 // Components (not held, not DR: a drift's size is a one-sided question with its own interval)
-// whose removal raises min T by less than its χ² critical value. t_min: min T of the full model.
+// whose removal raises min T by less than its χ² critical value χ²_{p_k, 1−α}. (A GM's β is not
+// identified without it, so the improvement it brings is a maximum over scales and exceeds χ²₂
+// more often than α (Davies 1987); a Bonferroni critical value χ²₁(1 − α/L) changed nothing in
+// the identifiability Monte Carlo and flagged AR1 fits at N = 1000 that the sandwich handles.)
+// t_min: min T of the full model.
 std::vector<Removal> removable_components(const CriterionInput& in, double t_min, double alpha);
 
 // A point the checks evaluated: the parameters (canonical) and the criterion there.

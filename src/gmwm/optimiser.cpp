@@ -248,6 +248,11 @@ OptimiseResult solve(process::Model& model, std::span<const double> taus,
   so.gradient_tolerance = 1e-16;
   so.parameter_tolerance = 1e-13;
   so.logging_type = ceres::SILENT;
+  // With bounds the trust-region minimizer line-searches along the projected step, and its
+  // polynomial interpolation logs through glog when it fails ("Failed to extract eigenvalues from
+  // companion matrix": 226 times in 2000 fits of the identifiability Monte Carlo); the library
+  // never prints. 0 turns that line search off: an infeasible step is then clipped to the bound.
+  if (!upper.empty()) so.max_num_line_search_step_size_iterations = 0;
   so.minimizer_progress_to_stdout = false;
   so.num_threads = 1;
   ceres::Solver::Summary summary;

@@ -550,13 +550,21 @@ TEST_F(CliContract, StrictGradesTheFit) {
     if (c.exit_code != 0) {
       EXPECT_NE(r.err.find("latent: strict: "), std::string::npos);
     }
+    // Every line on stderr is the tool's own (no Ceres/glog log line from the identification
+    // checks' bounded solves).
+    for (std::size_t b = 0; b < r.err.size();) {
+      EXPECT_EQ(r.err.compare(b, 8, "latent: "), 0) << r.err.substr(b, 80);
+      const std::size_t e = r.err.find('\n', b);
+      b = e == std::string::npos ? r.err.size() : e + 1;
+    }
     // Without --strict the same fit exits 0.
     EXPECT_EQ(run_cli("fit " + c.args + " -o '" + out.string() + "'", dir).exit_code, 0);
   }
   // Bad input and usage keep their codes under --strict.
   EXPECT_EQ(run_cli("fit " + path("const.csv") + " --rate 1 --model WN --strict", dir).exit_code,
             2);
-  EXPECT_EQ(run_cli("fit " + path("w.csv") + " --rate 1 --model WN --strict=2", dir).exit_code, 1);
+  EXPECT_EQ(run_cli("fit " + path("w.csv") + " --rate 1 --model WN --strict=maybe", dir).exit_code,
+            1);
 }
 
 // -o - prints on standard output and writes no file.

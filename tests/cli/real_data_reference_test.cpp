@@ -42,6 +42,8 @@ const json& param(const json& col, const std::string& name) {
 
 void expect_finite_intervals(const json& col) {
   for (const auto& p : col["parameters"]) {
+    // A parameter the data do not bound (weakly_identified, issue 17) may have an open interval.
+    if (p.contains("identified") && !p["identified"].get<bool>()) continue;
     ASSERT_TRUE(p["ci_low"].is_number() && p["ci_high"].is_number())
         << col["column"] << " " << p["name"];
     const double lo = p["ci_low"].get<double>(), hi = p["ci_high"].get<double>();
@@ -90,7 +92,14 @@ TEST(RealData, AdisGyrosConvergeAndFollowThePublishedWv) {
       {"gyro_x", "Gyro. X"}, {"gyro_y", "Gyro. Y"}, {"gyro_z", "Gyro. Z"}};
   for (const auto& col : j["columns"]) {
     const std::string name = col["column"];
-    EXPECT_EQ(col["status"], "ok") << name << ": " << col["message"];
+    // ok, or weakly_identified: on gyro_x at levels 5-18 the RW is not needed next to the GM
+    // (setting it to zero raises the J criterion by 0.25), which the issue-17 check reports.
+    EXPECT_TRUE(col["status"] == "ok" || col["status"] == "weakly_identified")
+        << name << ": " << col["message"];
+    if (col["status"] == "weakly_identified") {
+      EXPECT_NE(col["message"].get<std::string>().find("not identified at this N"),
+                std::string::npos);
+    }
     expect_finite_intervals(col);
     // Fitted WV against the independent (R package wv) 95 % intervals of ν̂, levels 5-18 (14
     // levels): with an adequate model each level misses with probability ≈ 0.05, so ≥ 3 misses has
