@@ -29,9 +29,9 @@ struct CriterionInput {
   std::vector<Eigen::Index> held;  // canonical parameters held fixed (at a bound, absorbed)
   int max_iterations;
 };
-// In both checks a GM's β is kept at βΔt ≤ max(0.5, 1.5 β̂Δt) (φ ≥ 0.61): otherwise a GM freed by the check
-// turns into white noise and trades with the WN (a flat direction absorb_degenerate_gms() already
-// resolves), and every WN + GM model would look weakly identified.
+// In both checks a GM's β is kept at βΔt ≤ max(0.5, 1.5 β̂Δt) (φ ≥ 0.61): otherwise a GM freed by
+// the check turns into white noise and trades with the WN (a flat direction absorb_degenerate_gms()
+// already resolves), and every WN + GM model would look weakly identified.
 
 struct Removal {
   std::size_t component = 0;  // canonical index
