@@ -19,18 +19,45 @@ echo "formatting ok (${#sources[@]} files)"
 echo "== 2/4 fuzz targets (${FUZZ_SECONDS} s each)"
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz --target fuzzers
-for target in build/fuzz/fuzz/*_fuzz; do
-  [ -x "$target" ] || continue
+# Each libFuzzer target is single-threaded: run FUZZ_JOBS of them at a time (one per core), each for
+# the full FUZZ_SECONDS; their output is printed in order once all have finished.
+FUZZ_JOBS=${LATENT_FUZZ_JOBS:-$(nproc)}
+fuzz_logs=$(mktemp -d)
+fuzz_one() {  # <target> <log>; exit status in <log>.rc
+  local target=$1 log=$2 corpus name rc=0
   corpus=$(mktemp -d)
   name=$(basename "$target")
   if [ -d "fuzz/corpus/${name%_fuzz}" ]; then cp -r "fuzz/corpus/${name%_fuzz}/." "$corpus/"; fi
-  echo "fuzzing $name"
   # -close_fd_mask=3: the targets' own stdout/stderr (e.g. the CLI's error lines) are muted; libFuzzer
   # and the sanitizers still report on their duplicate of stderr.
-  "$target" -max_total_time="$FUZZ_SECONDS" -close_fd_mask=3 -print_final_stats=0 "$corpus" 2>&1 |
-    tail -n 2
+  "$target" -max_total_time="$FUZZ_SECONDS" -close_fd_mask=3 -print_final_stats=0 "$corpus" \
+    >"$log" 2>&1 || rc=$?
   rm -rf "$corpus"
+  echo "$rc" >"$log.rc"
+}
+fuzz_targets=()
+for target in build/fuzz/fuzz/*_fuzz; do
+  [ -x "$target" ] || continue
+  fuzz_targets+=("$target")
+  while [ "$(jobs -rp | wc -l)" -ge "$FUZZ_JOBS" ]; do wait -n || true; done
+  fuzz_one "$target" "$fuzz_logs/$(basename "$target")" &
 done
+wait
+fuzz_failed=0
+for target in "${fuzz_targets[@]}"; do
+  name=$(basename "$target")
+  echo "fuzzing $name"
+  rc=$(cat "$fuzz_logs/$name.rc" 2>/dev/null || echo 1)
+  if [ "$rc" -eq 0 ]; then
+    tail -n 2 "$fuzz_logs/$name"
+  else
+    tail -n 60 "$fuzz_logs/$name"
+    echo "$name failed (exit $rc)"
+    fuzz_failed=1
+  fi
+done
+rm -rf "$fuzz_logs"
+if [ "$fuzz_failed" -ne 0 ]; then exit 1; fi
 
 echo "== 3/4 ASan+UBSan build and tests"
 cmake --preset asan >/dev/null
