@@ -17,6 +17,7 @@ option(LATENT_BUILD_EXAMPLES "Build the examples" ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 include(LatentWarnings)
+include(LatentPch)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -40,6 +41,7 @@ function(latent_module name)
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(latent_${name} PUBLIC ${ARG_DEPS})
   latent_set_warnings(latent_${name})
+  latent_pch(latent_${name} lib ${LATENT_PCH_STD_HEADERS} ${LATENT_PCH_EIGEN_HEADERS})
 endfunction()
 
 latent_module(core DEPS Eigen3::Eigen Boost::boost OpenMP::OpenMP_CXX)
@@ -55,6 +57,8 @@ target_link_libraries(latent INTERFACE latent::core latent::io latent::process l
   latent::gmwm latent::statespace)
 
 add_subdirectory(apps/latent)
+latent_pch(latent_cli_lib cli ${LATENT_PCH_STD_HEADERS} ${LATENT_PCH_EIGEN_HEADERS} <fmt/format.h>
+  <CLI/CLI.hpp> <nlohmann/json.hpp>)
 
 if(LATENT_BUILD_TESTS)
   enable_testing()
