@@ -64,16 +64,19 @@ if(LATENT_BUILD_TESTS)
   enable_testing()
 endif()
 
+# Before examples and tests: Ninja starts ready jobs in the order of build.ninja, and
+# statespace_benchmark.cpp is the longest compile of the Release build (about 100 s at -O3). Last,
+# it ran alone at the end of the build while the other core idled.
+if(LATENT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
 if(LATENT_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
 if(LATENT_BUILD_TESTS)
   add_subdirectory(tests)
-endif()
-
-if(LATENT_BUILD_BENCH)
-  add_subdirectory(bench)
 endif()
 
 if(LATENT_BUILD_FUZZ)
