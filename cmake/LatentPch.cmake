@@ -10,7 +10,10 @@
 # are a subset of every user's, as clang requires. GCC warns (-Winvalid-pch, added by CMake) when it
 # cannot use one, which -Werror makes a build error; clang refuses with an error.
 #
-# Off with -DLATENT_PCH=OFF (e.g. to check that every file includes what it uses).
+# Off with -DLATENT_PCH=OFF (e.g. to check that every file includes what it uses), and off in the
+# release preset: with a PCH, GCC 12 at -O3 no longer silences its -Wstringop-overflow false positive
+# inside libstdc++'s char_traits (std::operator+ inlined into src/process/unit_text.hpp), which
+# -Werror turns into a build error; without the PCH the same code compiles cleanly.
 option(LATENT_PCH "Use precompiled headers" ON)
 
 set(LATENT_PCH_STD_HEADERS
