@@ -33,8 +33,8 @@ endfunction()
 # latent_pch(<target> <group> <headers>...): the first target of a group compiles the PCH, the
 # others reuse it.
 function(latent_pch target group)
-  latent_pch_enabled(on)
-  if(NOT on)
+  latent_pch_enabled(pch_on)
+  if(NOT pch_on)
     return()
   endif()
   get_property(donor GLOBAL PROPERTY LATENT_PCH_DONOR_${group})
