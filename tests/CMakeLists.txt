@@ -45,7 +45,7 @@ function(latent_module_tests module)
     target_link_libraries(${exe} PRIVATE latent::latent latent_testing)
     latent_set_warnings(${exe})
     latent_pch(${exe} test ${LATENT_PCH_STD_HEADERS} ${LATENT_PCH_EIGEN_HEADERS} <gtest/gtest.h>
-      <gmock/gmock.h> <fmt/format.h> <nlohmann/json.hpp>)
+      <gmock/gmock.h> <nlohmann/json.hpp>)
     gtest_discover_tests(${exe} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${labels}
       DISCOVERY_TIMEOUT 60)
   endforeach()
