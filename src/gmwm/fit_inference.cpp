@@ -64,21 +64,6 @@ double dv_du(double v, process::Domain d) {
   return 1;
 }
 
-// The edge of a domain (the limit of u → ±∞).
-double domain_edge(process::Domain d, bool upper) {
-  switch (d) {
-    case process::Domain::positive:
-      return upper ? std::numeric_limits<double>::infinity() : 0.0;
-    case process::Domain::correlation:
-      return upper ? 1.0 : -1.0;
-    case process::Domain::unit:
-      return upper ? 1.0 : 0.0;
-    case process::Domain::real:
-      break;
-  }
-  return upper ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
-}
-
 std::string substitute_unit(std::string u, const std::string& unit) {
   if (unit.empty()) return u;
   const std::string diamond = "◇";
@@ -118,6 +103,17 @@ bool image_interval(const Fit& out, const std::vector<Eigen::Index>& off, std::s
   }
   return process::engineering_interval_from_parameter(out.model[k], ev, out.unit, lo_k, hi_k, lo,
                                                       hi);
+}
+
+// An engineering estimate of user component k with the value's identity and value (no SE/interval).
+EngineeringEstimate estimate_of(std::size_t k, const process::EngineeringValue& ev) {
+  EngineeringEstimate ee;
+  ee.component = k;
+  ee.name = ev.name;
+  ee.symbol = ev.symbol;
+  ee.unit = ev.unit;
+  ee.value = ev.value;
+  return ee;
 }
 
 void set_status(Fit& out, Status s, const std::string& msg) {
@@ -604,12 +600,7 @@ void infer(const InferenceInput& in, Fit& out) {
     const Eigen::Index nk = off[k + 1] - off[k];
     const Eigen::MatrixXd Ck = out.covariance.block(off[k], off[k], nk, nk);
     for (const auto& ev : out.model[k].engineering(out.unit)) {
-      EngineeringEstimate ee;
-      ee.component = k;
-      ee.name = ev.name;
-      ee.symbol = ev.symbol;
-      ee.unit = ev.unit;
-      ee.value = ev.value;
+      EngineeringEstimate ee = estimate_of(k, ev);
       if (ev.gradient.size() == nk) {
         ee.se = std::sqrt(std::max((ev.gradient * Ck * ev.gradient.transpose())(0, 0), 0.0));
       } else {
@@ -643,12 +634,7 @@ void infer(const InferenceInput& in, Fit& out) {
       wn->set_values(Eigen::VectorXd::Constant(1, out.theta(off[k] + 1)));
       const auto& pv = out.parameters[iv];
       for (const auto& ev : wn->engineering(out.unit)) {
-        EngineeringEstimate ee;
-        ee.component = k;
-        ee.name = ev.name;
-        ee.symbol = ev.symbol;
-        ee.unit = ev.unit;
-        ee.value = ev.value;
+        EngineeringEstimate ee = estimate_of(k, ev);
         ee.se = ev.gradient.size() == 1 ? std::abs(ev.gradient(0)) * pv.se : kNaN;
         if (!engineering_interval_from_parameter(
                 *wn, ev, out.unit, Eigen::VectorXd::Constant(1, pv.ci_low),

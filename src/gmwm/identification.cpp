@@ -37,21 +37,6 @@ process::Domain domain_of(const process::Model& m, Eigen::Index i) {
   return process::Domain::real;
 }
 
-// The edge of a domain reached by u → ±∞.
-double edge(process::Domain d, bool upper) {
-  switch (d) {
-    case process::Domain::positive:
-      return upper ? kInf : 0.0;
-    case process::Domain::correlation:
-      return upper ? 1.0 : -1.0;
-    case process::Domain::unit:
-      return upper ? 1.0 : 0.0;
-    case process::Domain::real:
-      break;
-  }
-  return upper ? kInf : -kInf;
-}
-
 double value_at(const process::Model& m, Eigen::Index i, double u) {
   process::Model t(m);
   Eigen::VectorXd uu = t.to_unconstrained();
@@ -71,6 +56,20 @@ UpperBounds gm_beta_bounds(const process::Model& m) {
 }
 
 }  // namespace
+
+double domain_edge(process::Domain d, bool upper) {
+  switch (d) {
+    case process::Domain::positive:
+      return upper ? kInf : 0.0;
+    case process::Domain::correlation:
+      return upper ? 1.0 : -1.0;
+    case process::Domain::unit:
+      return upper ? 1.0 : 0.0;
+    case process::Domain::real:
+      break;
+  }
+  return upper ? kInf : -kInf;
+}
 
 std::vector<Removal> removable_components(const CriterionInput& in, double t_min, double alpha) {
   std::vector<Removal> out;
@@ -210,10 +209,10 @@ std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
         try {
           v = value_at(in.fitted, c, bound_u);
         } catch (const std::exception&) {
-          v = edge(d, side > 0);
+          v = domain_edge(d, side > 0);
         }
       } else {
-        v = edge(d, side > 0);
+        v = domain_edge(d, side > 0);
       }
       if (side < 0) {
         out[p].low = v;

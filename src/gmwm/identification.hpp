@@ -21,6 +21,10 @@
 
 namespace latent::gmwm::detail {
 
+// The edge of a domain, the limit of its transform's u → ±∞ (positive: 0 / ∞, correlation: ±1,
+// unit: 0 / 1, real: ±∞).
+double domain_edge(process::Domain d, bool upper);
+
 struct CriterionInput {
   const process::Model& fitted;  // canonical order, fitted values
   std::span<const double> taus;
