@@ -201,7 +201,10 @@ namespace {
 
 latent::gmwm::Fit fit_reproducer(const char* truth, std::size_t n, std::uint64_t seed,
                                  const char* model) {
-  const auto x = simulate(truth, n, latent::Rng(seed, 0)());
+  Model m = Model::parse(truth);
+  m.set_rate_hz(100.0);  // as `simulate --rate 100`: GM β is in 1/s
+  std::vector<double> x(n);
+  m.simulate(latent::Rng(seed, 0)(), x);
   return latent::gmwm::fit(x, Model::parse(model), Options{}, 100.0);
 }
 
@@ -240,19 +243,11 @@ TEST(GmwmIdentifiability, GmAtBetaDt45IsWhiteNoise) {
       "WN+2*GM");
   expect_white_noise(f, 1e-5, 0.02);
   EXPECT_NE(f.status, Status::ok) << f.message;
-  EXPECT_NE(f.message.find("absorbed into WN"), std::string::npos) << f.message;
-  // The absorbed GM is held at a bound, both parameters; the other GM keeps finite intervals.
-  int absorbed = 0;
-  for (const char* gm : {"GM[1]", "GM[2]"}) {
-    const bool b = param(f, std::string(gm) + ".beta").at_bound;
-    if (b) {
-      ++absorbed;
-      EXPECT_TRUE(param(f, std::string(gm) + ".sigma2_gm").at_bound);
-    } else {
-      EXPECT_TRUE(std::isfinite(param(f, std::string(gm) + ".sigma2_gm").ci_high));
-    }
+  // No GM carries the white noise: at level 1 (τ = 2 samples) a true GM of this model (φ ≥ 0.995)
+  // has < 0.1 % of ν; the GM at βΔt = 4.5 had 28 % (2.9e-6 of the WN's 1e-5). 5 % separates them.
+  for (Eigen::Index c = 1; c < f.fitted_wv_components.cols(); ++c) {
+    EXPECT_LT(f.fitted_wv_components(0, c) / f.fitted_wv(0), 0.05) << "component " << c;
   }
-  EXPECT_EQ(absorbed, 1);
   if (HasFailure()) dump(f);
 }
 
