@@ -3,7 +3,9 @@ include(GoogleTest)
 
 # Shared test helpers (tests/testing/).
 add_library(latent_testing INTERFACE)
-target_include_directories(latent_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+# src/ too: white-box tests of internal headers (src/<module>/*.hpp) include "<module>/x.hpp".
+target_include_directories(latent_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(latent_testing INTERFACE
   LATENT_SHARED_DATA_DEFAULT="${PROJECT_SOURCE_DIR}/../shared/data"
   LATENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

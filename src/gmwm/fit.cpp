@@ -9,6 +9,7 @@
 
 #include "bootstrap.hpp"
 #include "fit_inference.hpp"
+#include "fit_internal.hpp"
 #include "latent/core/distributions.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/message.hpp"
@@ -516,7 +517,9 @@ Fit fit(const variance::WaveletVariance& wv, const process::Model& model, const 
   return fit_impl(wv, model, opt, 1.0, "", t0, 0.0);
 }
 
-Fit fit(const SeriesView& x, const process::Model& model, const Options& opt) {
+namespace detail {
+
+PreparedSeries prepare_series(const SeriesView& x, const Options& opt) {
   const auto t0 = Clock::now();
   require_valid_rate(x.rate_hz, "gmwm::fit: series rate_hz");
   if (x.samples.size() < 4) {
@@ -537,9 +540,24 @@ Fit fit(const SeriesView& x, const process::Model& model, const Options& opt) {
   wo.efficiency = opt.efficiency;
   wo.alpha = opt.alpha;
   report(opt, "wavelet_variance", 0.0);
-  const auto wv = variance::wavelet_variance(x.samples, wo, x.rate_hz);
-  const double wv_s = seconds_since(t0);
-  return fit_impl(wv, model, opt, screen.drift_sign, std::string(x.unit), t0, wv_s);
+  PreparedSeries s;
+  s.wv = variance::wavelet_variance(x.samples, wo, x.rate_hz);
+  s.drift_sign = screen.drift_sign;
+  s.unit = std::string(x.unit);
+  s.wv_seconds = seconds_since(t0);
+  return s;
+}
+
+Fit fit_prepared(const PreparedSeries& s, const process::Model& model, const Options& opt) {
+  const auto t0 = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(s.wv_seconds));
+  return fit_impl(s.wv, model, opt, s.drift_sign, s.unit, t0, s.wv_seconds);
+}
+
+}  // namespace detail
+
+Fit fit(const SeriesView& x, const process::Model& model, const Options& opt) {
+  return detail::fit_prepared(detail::prepare_series(x, opt), model, opt);
 }
 
 Fit fit(std::span<const double> x, const process::Model& model, const Options& opt,

@@ -127,6 +127,22 @@ void set_status(Fit& out, Status s, const std::string& msg) {
 
 }  // namespace
 
+JTestMinimum j_test_minimum(const process::Model& fitted, std::span<const double> taus,
+                            const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& V,
+                            const std::vector<Eigen::Index>& held, int max_iterations) {
+  JTestMinimum r{process::Model(fitted), Eigen::MatrixXd(), kNaN, false};
+  const auto iw = inverse_weights(V);
+  if (!iw.ok) return r;
+  r.omega = iw.omega;
+  r.ok = true;
+  const double t_fit = weighted_objective(nu_hat, fitted.wavelet_variance(taus), iw.omega);
+  const auto res = optimise(r.model, taus, nu_hat, residual_matrix(iw.omega), max_iterations, held);
+  const double t_j = weighted_objective(nu_hat, r.model.wavelet_variance(taus), iw.omega);
+  if (!res.usable || !(t_j <= t_fit)) r.model = fitted;
+  r.t_min = std::min(t_j, t_fit);
+  return r;
+}
+
 void infer(const InferenceInput& in, Fit& out) {
   const auto& user = in.user;
   const auto pmap = user_parameter_map(in.fitted, user);
@@ -295,8 +311,6 @@ void infer(const InferenceInput& in, Fit& out) {
       pe.se = pe.ci_low = pe.ci_high = kNaN;
     }
   }
-  if (in.opt.ci == Intervals::none) return;
-
   // Covariance V of ν̂ for the sandwich and the J-test: the analytic V at θ̂ (MATHS 2.4), /eff for
   // the robust WV (MATHS 4.8), whatever Ω is; the sandwich makes it match any Ω. For the bootstrap
   // Ω this V is deliberately not the bootstrap V̂ that built Ω: with Ω = V̂⁻¹ the sandwich
@@ -310,6 +324,29 @@ void infer(const InferenceInput& in, Fit& out) {
           : Eigen::MatrixXd(
                 diagonal_weights(in.wv, in.first, in.last).diagonal().cwiseInverse().asDiagonal());
   out.wv_covariance = V;
+  std::vector<bool> held_c(static_cast<std::size_t>(p), false);
+  for (Eigen::Index i = 0; i < p; ++i) {
+    if (held[static_cast<std::size_t>(i)])
+      held_c[static_cast<std::size_t>(pmap[static_cast<std::size_t>(i)])] = true;
+  }
+  // J-test (MATHS 4.5): minimum of the criterion with Ω = V̂⁻¹; computed with any intervals
+  // (model selection reads it with Intervals::none). Its minimiser is also the centre of the
+  // weak-identification check below.
+  const int dof = static_cast<int>(L - p);
+  std::vector<Eigen::Index> held_list;
+  for (Eigen::Index c = 0; c < p; ++c) {
+    if (held_c[static_cast<std::size_t>(c)]) held_list.push_back(c);
+  }
+  const JTestMinimum jt =
+      j_test_minimum(in.fitted, in.taus, in.nu_hat, V, held_list, in.opt.max_iterations);
+  if (jt.ok && dof >= 1) {
+    out.j_test.computed = true;
+    out.j_test.statistic = jt.t_min;
+    out.j_test.dof = dof;
+    out.j_test.p_value = chi2_sf(jt.t_min, dof);
+  }
+  if (in.opt.ci == Intervals::none) return;
+
   Eigen::MatrixXd A;
   in.fitted.wavelet_variance(in.taus, &A);
   // A negligible drift (ω ≈ 0) goes on the u = ω² scale (MATHS 1.1: ν_DR(τ) = ω²·ν_DR(τ; ω = 1)):
@@ -330,11 +367,6 @@ void infer(const InferenceInput& in, Fit& out) {
   }
   // Sandwich over the free parameters only (canonical indices); held ones get NaN.
   std::vector<Eigen::Index> free_c;
-  std::vector<bool> held_c(static_cast<std::size_t>(p), false);
-  for (Eigen::Index i = 0; i < p; ++i) {
-    if (held[static_cast<std::size_t>(i)])
-      held_c[static_cast<std::size_t>(pmap[static_cast<std::size_t>(i)])] = true;
-  }
   for (Eigen::Index c = 0; c < p; ++c) {
     if (!held_c[static_cast<std::size_t>(c)]) free_c.push_back(c);
   }
@@ -413,32 +445,6 @@ void infer(const InferenceInput& in, Fit& out) {
     }
   }
 
-  // J-test (MATHS 4.5): minimum of the criterion with Ω = V̂⁻¹. Its minimiser is also the centre
-  // of the weak-identification check below.
-  const int dof = static_cast<int>(L - p);
-  std::vector<Eigen::Index> held_list;
-  for (Eigen::Index c = 0; c < p; ++c) {
-    if (held_c[static_cast<std::size_t>(c)]) held_list.push_back(c);
-  }
-  const auto iw_j = inverse_weights(V);
-  process::Model j_model(in.fitted);
-  double t_min = kNaN;
-  if (iw_j.ok) {
-    const double t_fit =
-        weighted_objective(in.nu_hat, in.fitted.wavelet_variance(in.taus), iw_j.omega);
-    const auto res = optimise(j_model, in.taus, in.nu_hat, residual_matrix(iw_j.omega),
-                              in.opt.max_iterations, held_list);
-    const double t_j = weighted_objective(in.nu_hat, j_model.wavelet_variance(in.taus), iw_j.omega);
-    if (!res.usable || !(t_j <= t_fit)) j_model = in.fitted;
-    t_min = std::min(t_j, t_fit);
-    if (dof >= 1) {
-      out.j_test.computed = true;
-      out.j_test.statistic = t_min;
-      out.j_test.dof = dof;
-      out.j_test.p_value = chi2_sf(t_min, dof);
-    }
-  }
-
   // Asymptotic intervals, on the transformed scale for bounded parameters (MATHS 4.4).
   for (Eigen::Index i = 0; i < p; ++i) {
     auto& pe = out.parameters[static_cast<std::size_t>(i)];
@@ -470,10 +476,10 @@ void infer(const InferenceInput& in, Fit& out) {
   // Weak identification (identification.hpp): a component the criterion does not need, or a
   // Wald interval spanning more than two decades, means the sandwich intervals cannot be trusted;
   // the free parameters then get profile intervals, and those the data do not bound are named.
-  if (in.opt.ci == Intervals::asymptotic && iw_j.ok && std::isfinite(t_min)) {
-    const CriterionInput crit{j_model,    in.taus,   in.nu_hat,
-                              iw_j.omega, held_list, in.opt.max_iterations};
-    const auto removable = removable_components(crit, t_min, in.opt.alpha);
+  if (in.opt.ci == Intervals::asymptotic && jt.ok && std::isfinite(jt.t_min)) {
+    const CriterionInput crit{jt.model, in.taus,   in.nu_hat,
+                              jt.omega, held_list, in.opt.max_iterations};
+    const auto removable = removable_components(crit, jt.t_min, in.opt.alpha);
     std::vector<Eigen::Index> profiled;  // canonical, free, not a drift
     Eigen::VectorXd step_u = Eigen::VectorXd::Constant(p, kNaN);
     bool wide = false;
@@ -493,7 +499,7 @@ void infer(const InferenceInput& in, Fit& out) {
     // Other minima of T within the 1-D cut whose parameters leave the Wald intervals.
     const double cut1 = chi2_quantile(1 - in.opt.alpha, 1.0);
     auto explored = explore_gm_scales(crit);
-    double t_cut = t_min;
+    double t_cut = jt.t_min;
     for (const auto& e : explored) t_cut = std::min(t_cut, e.t);
     bool other_minimum = false;
     for (const auto& e : explored) {

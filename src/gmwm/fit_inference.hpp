@@ -1,6 +1,7 @@
 #pragma once
 // Inference part of gmwm::fit (internal): sandwich covariance, intervals, J-test, bootstrap
 // intervals, and the mapping from the canonical order back to the user's.
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,5 +28,17 @@ struct InferenceInput {
 };
 
 void infer(const InferenceInput& in, Fit& out);
+
+// The J-test's minimum (MATHS 4.5): T = min_θ (ν̂ − ν(θ))ᵀ V⁻¹ (ν̂ − ν(θ)) from `fitted` (the
+// parameters `held` fixed), kept at the fit's value when the re-minimisation does not improve it.
+struct JTestMinimum {
+  process::Model model;   // the minimiser (fitted's order)
+  Eigen::MatrixXd omega;  // V⁻¹ (regularised as inverse_weights does)
+  double t_min = 0.0;
+  bool ok = false;  // false when V is not positive definite (no test)
+};
+JTestMinimum j_test_minimum(const process::Model& fitted, std::span<const double> taus,
+                            const Eigen::VectorXd& nu_hat, const Eigen::MatrixXd& V,
+                            const std::vector<Eigen::Index>& held, int max_iterations);
 
 }  // namespace latent::gmwm::detail

@@ -1,0 +1,313 @@
+#include "latent/gmwm/select.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <string>
+
+#include <omp.h>
+
+#include "bootstrap.hpp"
+#include "fit_internal.hpp"
+#include "latent/core/error.hpp"
+#include "latent/core/message.hpp"
+#include "optimiser.hpp"
+#include "optimism.hpp"
+
+namespace latent::gmwm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Random streams of a selection (fit() uses 1 and 2 for its own).
+constexpr std::uint64_t kStreamOptimism = 11;
+constexpr std::uint64_t kStreamEquivalence = 12;
+
+void validate(const SelectOptions& o) {
+  if (o.optimism == Optimism::bootstrap && o.optimism_replicates < 10)
+    throw InvalidArgument("gmwm::select: options.optimism_replicates = " +
+                          std::to_string(o.optimism_replicates) + "; expected at least 10");
+  if (o.equivalence_draws < 100)
+    throw InvalidArgument("gmwm::select: options.equivalence_draws = " +
+                          std::to_string(o.equivalence_draws) + "; expected at least 100");
+  if (o.fit.weights == Weights::user)
+    throw InvalidArgument(
+        "gmwm::select: options.fit.weights = user; the candidates share the Ω of the maximal "
+        "model's fit, so choose how that fit weights (diagonal, optimal, ...)");
+}
+
+// Indices (into m's parameters) that the fit left free: not at a bound, not held.
+std::vector<Eigen::Index> free_parameters(const Fit& f) {
+  std::vector<Eigen::Index> free;
+  for (std::size_t i = 0; i < f.parameters.size(); ++i)
+    if (!f.parameters[i].at_bound) free.push_back(static_cast<Eigen::Index>(i));
+  return free;
+}
+
+struct Scored {
+  Candidate c;
+  Eigen::MatrixXd H;  // ∂ν(θ̂)/∂ν̂ over the fitted levels
+  Eigen::VectorXd r;  // ν̂ − ν(θ̂)
+};
+
+}  // namespace
+
+std::string_view to_string(Criterion c) {
+  return c == Criterion::wvic ? "wvic" : "smallest-adequate";
+}
+std::string_view to_string(Optimism o) {
+  return o == Optimism::asymptotic ? "asymptotic" : "bootstrap";
+}
+
+std::string structure_key(const process::Model& m) {
+  const process::Model c = m.canonical_order();
+  std::string s;
+  for (std::size_t k = 0; k < c.size(); ++k) s += (k ? "+" : "") + std::string(c[k].code());
+  return s;
+}
+
+std::vector<process::Model> sub_models(const process::Model& maximal) {
+  if (maximal.size() < 2)
+    throw InvalidArgument("gmwm::select: maximal model '" + maximal.to_string() + "' has " +
+                          std::to_string(maximal.size()) +
+                          " component; expected at least two (nothing to select among)");
+  maximal.require_identifiable();
+  // Codes in order of first appearance, with their multiplicities.
+  std::vector<std::string> codes;
+  std::map<std::string, int> count;
+  for (std::size_t k = 0; k < maximal.size(); ++k) {
+    const std::string code(maximal[k].code());
+    if (count[code]++ == 0) codes.push_back(code);
+  }
+  double total = 1;
+  for (const auto& c : codes) total *= count[c] + 1;
+  total -= 1;
+  if (total > static_cast<double>(kMaxCandidates))
+    throw InvalidArgument("gmwm::select: maximal model '" + maximal.to_string() + "' has " +
+                          format_number(total) + " sub-models; expected at most " +
+                          std::to_string(kMaxCandidates) + " (use fewer components)");
+  std::vector<process::Model> out;
+  std::vector<int> take(codes.size(), 0);
+  for (;;) {
+    // Next combination (mixed radix, last code fastest).
+    std::size_t d = codes.size();
+    while (d > 0) {
+      --d;
+      if (take[d] < count[codes[d]]) {
+        ++take[d];
+        break;
+      }
+      take[d] = 0;
+      if (d == 0) return out;
+    }
+    // The first take[code] components of each code, in the maximal model's order.
+    std::map<std::string, int> used;
+    std::string text;
+    for (std::size_t k = 0; k < maximal.size(); ++k) {
+      const std::string code(maximal[k].code());
+      const auto ci =
+          static_cast<std::size_t>(std::find(codes.begin(), codes.end(), code) - codes.begin());
+      if (used[code] >= take[ci]) continue;
+      ++used[code];
+      text += (text.empty() ? "" : "+") + code;
+    }
+    out.push_back(process::Model::parse(text));
+  }
+}
+
+Selection select(const SeriesView& x, const process::Model& maximal, const SelectOptions& opt) {
+  const auto t_start = Clock::now();
+  validate(opt);
+  const auto models = sub_models(maximal);
+  Selection out;
+  out.settings = opt;
+  out.settings.fit.progress = nullptr;
+  auto report = [&](std::string_view stage, double f) {
+    if (opt.fit.progress) opt.fit.progress(stage, f);
+  };
+
+  const detail::PreparedSeries prep = detail::prepare_series(x, opt.fit);
+  out.timings.wavelet_variance = prep.wv_seconds;
+
+  // The maximal model gives Ω (shared by every candidate, so that their objectives compare) and V.
+  auto t0 = Clock::now();
+  Options max_opt = opt.fit;
+  max_opt.ci = Intervals::none;
+  max_opt.progress = nullptr;
+  out.maximal = detail::fit_prepared(prep, maximal, max_opt);
+  out.omega = out.maximal.omega;
+  out.wv_covariance = out.maximal.wv_covariance;
+  out.timings.maximal = seconds_since(t0);
+  const int first = out.maximal.first_level, last = out.maximal.last_level;
+  const int L = last - first + 1;
+  if (out.wv_covariance.rows() != L)
+    throw InvalidArgument("gmwm::select: the maximal model's fit gave no WV covariance (" +
+                          std::string(latent::to_string(out.maximal.status)) +
+                          "); expected a usable fit of '" + maximal.to_string() + "'");
+  const Eigen::VectorXd nu_hat = prep.wv.variance.segment(first - 1, L);
+  std::vector<double> taus(static_cast<std::size_t>(L));
+  for (int i = 0; i < L; ++i) taus[static_cast<std::size_t>(i)] = prep.wv.scales(first - 1 + i);
+
+  // Bootstrap optimism: the same B series (from the maximal fit) for every candidate.
+  t0 = Clock::now();
+  Eigen::MatrixXd nu_star;
+  if (opt.optimism == Optimism::bootstrap) {
+    variance::WaveletVarianceOptions wo;
+    wo.levels = prep.wv.levels();
+    wo.robust = prep.wv.robust;
+    wo.efficiency = prep.wv.robust ? prep.wv.efficiency : 0.6;
+    wo.alpha = prep.wv.alpha;
+    nu_star = detail::parametric_bootstrap(
+                  out.maximal.model.canonical_order(), opt.optimism_replicates, opt.fit.seed,
+                  kStreamOptimism, prep.wv.n, wo, first, last, nullptr, opt.fit.max_iterations,
+                  opt.fit.threads, opt.fit.progress, "optimism_bootstrap")
+                  .wv;
+  }
+  const Eigen::MatrixXd R = detail::residual_matrix(out.omega);
+
+  Options cand_opt = opt.fit;
+  cand_opt.weights = Weights::user;
+  cand_opt.omega = out.omega;
+  cand_opt.ci = Intervals::none;
+  cand_opt.progress = nullptr;
+  std::vector<Scored> scored(models.size());
+  std::vector<std::exception_ptr> errors(models.size());
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  const int threads = opt.fit.threads > 0 ? opt.fit.threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    try {
+      auto& s = scored[i];
+      const Fit f = detail::fit_prepared(prep, models[i], cand_opt);
+      auto& c = s.c;
+      c.model = f.model;
+      c.text = models[i].to_string();
+      c.parameters = static_cast<int>(f.parameters.size());
+      c.objective = f.objective;
+      c.j_test = f.j_test;
+      c.status = f.status;
+      c.message = f.message;
+      c.degenerate = std::any_of(f.parameters.begin(), f.parameters.end(),
+                                 [](const ParameterEstimate& p) { return p.at_bound; });
+      c.eligible = c.status == Status::ok && !c.degenerate;
+      const auto free = free_parameters(f);
+      s.H = detail::hat_matrix(f.model, taus, nu_hat, out.omega, free).H;
+      s.r = nu_hat - f.model.wavelet_variance(taus);
+      if (opt.optimism == Optimism::asymptotic) {
+        c.optimism = detail::asymptotic_optimism(s.H, out.omega, out.wv_covariance);
+      } else {
+        const auto B = nu_star.rows();
+        Eigen::MatrixXd fitted_star(B, L);
+        for (Eigen::Index b = 0; b < B; ++b) {
+          process::Model m(f.model);
+          const Eigen::VectorXd nu_b = nu_star.row(b).transpose();
+          std::vector<Eigen::Index> held;
+          for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(f.parameters.size()); ++k)
+            if (f.parameters[static_cast<std::size_t>(k)].at_bound) held.push_back(k);
+          detail::optimise(m, taus, nu_b, R, opt.fit.max_iterations, held);
+          fitted_star.row(b) = m.wavelet_variance(taus).transpose();
+        }
+        c.optimism = detail::bootstrap_optimism(nu_star, fitted_star, out.omega);
+      }
+      c.criterion = c.objective + c.optimism;
+      if (!std::isfinite(c.criterion)) c.eligible = false;
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    report("candidates", static_cast<double>(done) / static_cast<double>(models.size()));
+  }
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  // Rank by WVIC (a non-finite criterion last), ties by structure.
+  std::vector<std::size_t> order(scored.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<std::string> keys(scored.size());
+  for (std::size_t i = 0; i < scored.size(); ++i) keys[i] = structure_key(scored[i].c.model);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const double ca = scored[a].c.criterion, cb = scored[b].c.criterion;
+    const bool fa = std::isfinite(ca), fb = std::isfinite(cb);
+    if (fa != fb) return fa;
+    if (fa && ca != cb) return ca < cb;
+    return keys[a] < keys[b];
+  });
+  std::vector<Scored> ranked;
+  ranked.reserve(order.size());
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    ranked.push_back(std::move(scored[order[r]]));
+    ranked.back().c.rank = static_cast<int>(r + 1);
+  }
+
+  // The selected candidate.
+  std::size_t sel = ranked.size();
+  for (std::size_t i = 0; i < ranked.size() && sel == ranked.size(); ++i)
+    if (ranked[i].c.eligible) sel = i;
+  if (sel == ranked.size()) {
+    sel = 0;
+    out.message = "no candidate fitted without a degeneracy or a failure; the smallest WVIC (" +
+                  ranked[0].c.text + ") is reported";
+  }
+  if (opt.criterion == Criterion::smallest_adequate) {
+    std::size_t best = ranked.size();
+    for (std::size_t i = 0; i < ranked.size(); ++i) {
+      const auto& c = ranked[i].c;
+      if (!c.eligible || !c.j_test.computed || !(c.j_test.p_value > opt.fit.alpha)) continue;
+      if (best == ranked.size() || c.parameters < ranked[best].c.parameters) best = i;
+    }
+    if (best != ranked.size()) {
+      sel = best;
+    } else {
+      out.message = "no candidate passes the J-test at α = " + format_number(opt.fit.alpha) +
+                    "; selected by WVIC instead";
+    }
+  }
+
+  // Equivalence to the selected candidate: resample ν̂ ~ N(ν̂, V), each candidate's objective
+  // linearised at its estimate; a candidate is equivalent when the lower α/2 quantile of its
+  // WVIC minus the selected one's is ≤ 0.
+  const Eigen::MatrixXd E = detail::gaussian_draws(out.wv_covariance, opt.equivalence_draws,
+                                                   opt.fit.seed, kStreamEquivalence);
+  const auto& s_sel = ranked[sel];
+  const Eigen::VectorXd f_sel = detail::linearised_objectives(s_sel.r, s_sel.H, out.omega, E);
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    auto& c = ranked[i].c;
+    if (i == sel) {
+      c.equivalent = true;
+      continue;
+    }
+    if (!std::isfinite(c.criterion)) continue;
+    const Eigen::VectorXd f = detail::linearised_objectives(ranked[i].r, ranked[i].H, out.omega, E);
+    const Eigen::VectorXd d = (f - f_sel).array() + (c.optimism - s_sel.c.optimism);
+    std::vector<double> dv(d.data(), d.data() + d.size());
+    c.equivalent = detail::percentile(std::move(dv), opt.fit.alpha / 2) <= 0.0;
+  }
+  out.timings.candidates = seconds_since(t0);
+
+  for (auto& s : ranked) out.candidates.push_back(std::move(s.c));
+  out.selected = sel;
+
+  // The selected model, fitted as fit() fits it (the user's weights and intervals).
+  t0 = Clock::now();
+  report("final_fit", 0.0);
+  out.fit = detail::fit_prepared(prep, process::Model::parse(out.candidates[sel].text), opt.fit);
+  out.timings.final_fit = seconds_since(t0);
+  out.status = out.fit.status;
+  if (out.fit.status != Status::ok)
+    out.message +=
+        (out.message.empty() ? "" : "; ") + std::string("selected model: ") + out.fit.message;
+  out.timings.total = seconds_since(t_start);
+  return out;
+}
+
+}  // namespace latent::gmwm

@@ -1,0 +1,223 @@
+// Model selection (MATHS 4.6): candidate enumeration, the optimism, equivalence, degenerate
+// candidates and order independence.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "gmwm/optimism.hpp"
+#include "gmwm_test_util.hpp"
+#include "latent/core/error.hpp"
+#include "latent/gmwm/fit.hpp"
+#include "latent/gmwm/select.hpp"
+
+namespace latent::gmwm {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::set<std::string> keys(const std::vector<process::Model>& ms) {
+  std::set<std::string> k;
+  for (const auto& m : ms) k.insert(structure_key(m));
+  return k;
+}
+
+TEST(GmwmSelect, SubModelsAreEveryDistinctSubset) {
+  // Π(count + 1) − 1: 2⁴·4 − 1 = 63; WN + 2·AR1 + RW: 2·3·2 − 1 = 11; WN + AR1 + RW: 7 (the
+  // counts of METHODS §3 for the last two).
+  const auto big = sub_models(process::Model::parse("QN+WN+RW+DR+3*GM"));
+  EXPECT_EQ(big.size(), 63u);
+  EXPECT_EQ(keys(big).size(), 63u);  // never the same candidate twice
+  EXPECT_EQ(sub_models(process::Model::parse("WN+2*AR1+RW")).size(), 11u);
+  EXPECT_EQ(sub_models(process::Model::parse("WN+AR1+RW")).size(), 7u);
+  // Every candidate is a sub-multiset of the maximal model, and all of them are there.
+  std::size_t gm3 = 0, single = 0;
+  for (const auto& m : big) {
+    std::map<std::string, int> n;
+    for (std::size_t k = 0; k < m.size(); ++k) ++n[std::string(m[k].code())];
+    EXPECT_LE(n["GM"], 3);
+    for (const char* c : {"QN", "WN", "RW", "DR"}) EXPECT_LE(n[c], 1);
+    gm3 += n["GM"] == 3;
+    single += m.size() == 1;
+    EXPECT_FALSE(m.has_values());
+  }
+  EXPECT_EQ(gm3, 16u);    // 2⁴ choices of the other four codes
+  EXPECT_EQ(single, 5u);  // QN, WN, RW, DR, GM
+  // Components keep the maximal model's order.
+  const auto wr = sub_models(process::Model::parse("RW+WN"));
+  ASSERT_EQ(wr.size(), 3u);
+  EXPECT_EQ(wr.back().to_string(), "RW+WN");
+}
+
+TEST(GmwmSelect, SubModelsRefuseWhatCannotBeSelected) {
+  try {
+    (void)sub_models(process::Model::parse("WN"));
+    FAIL() << "a single component was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("expected at least two"));
+  }
+  try {
+    (void)sub_models(process::Model::parse("WN+64*GM+64*AR1"));  // 2·65·65 − 1 candidates
+    FAIL() << "8449 candidates were accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("expected at most 1024"));
+  }
+  EXPECT_THROW((void)sub_models(process::Model::parse("WN+WN+RW")), InvalidArgument);
+}
+
+// The hat matrix H = ∂ν(θ̂)/∂ν̂ against refits on a perturbed ν̂ (central differences).
+TEST(GmwmSelect, HatMatrixMatchesRefitsOnAPerturbedWv) {
+  const auto x = testing::simulate("WN(1)+AR1(phi=0.9,sigma2=0.1)+RW(1e-4)", 100000, 5);
+  Options o;
+  o.ci = Intervals::none;
+  const Fit f = fit(std::span<const double>(x), process::Model::parse("WN+AR1+RW"), o);
+  ASSERT_EQ(f.status, Status::ok) << f.message;
+  const int L = f.last_level - f.first_level + 1;
+  std::vector<double> taus(static_cast<std::size_t>(L));
+  for (int i = 0; i < L; ++i) taus[static_cast<std::size_t>(i)] = f.wv.scales(i);
+  const Eigen::VectorXd nu_hat = f.wv.variance.head(L);
+  const std::vector<Eigen::Index> all = {0, 1, 2, 3};
+  const auto hm = detail::hat_matrix(f.model, taus, nu_hat, f.omega, all);
+  EXPECT_TRUE(hm.curvature);
+  // Columns of H at three levels: refit with ν̂_j ± h and the same Ω, from θ̂.
+  for (const int j : {0, 6, L - 2}) {
+    const double h = 1e-4 * nu_hat(j);
+    Eigen::VectorXd col(L);
+    Eigen::VectorXd nu[2];
+    for (int s = 0; s < 2; ++s) {
+      variance::WaveletVariance wv = f.wv;
+      wv.variance(j) += s == 0 ? h : -h;
+      Options ou = o;
+      ou.weights = Weights::user;
+      ou.omega = f.omega;
+      ou.use_start = true;
+      const Fit g = fit(wv, f.model, ou);
+      nu[s] = g.model.wavelet_variance(taus);
+    }
+    col = (nu[0] - nu[1]) / (2 * h);
+    // Tolerance: the refits converge to ~1e-10 relative in ν; 1e-3 absolute on entries of order
+    // 0.1–1 leaves room for the finite-difference error of H's curvature term.
+    for (int i = 0; i < L; ++i)
+      EXPECT_NEAR(hm.H(i, j), col(i), 1e-3) << "H(" << i << "," << j << ")";
+  }
+}
+
+// A linear model with Ω = V⁻¹: tr(Ω H V) = tr(H) = p, so the optimism is 2p (AIC's penalty).
+TEST(GmwmSelect, OptimismOfALinearModelWithOptimalWeightsIsTwiceItsParameters) {
+  const Eigen::MatrixXd V = [] {
+    Eigen::MatrixXd v = Eigen::MatrixXd::Zero(6, 6);
+    for (int i = 0; i < 6; ++i) v(i, i) = std::pow(0.5, i);
+    v(0, 1) = v(1, 0) = 0.2;
+    return v;
+  }();
+  const Eigen::MatrixXd omega = V.inverse();
+  const std::vector<double> taus = {2, 4, 8, 16, 32, 64};
+  process::Model m = process::Model::parse("WN(1)+RW(0.01)");
+  const Eigen::VectorXd nu = m.wavelet_variance(taus);
+  const auto hm = detail::hat_matrix(m, taus, nu, omega, {0, 1});
+  EXPECT_NEAR(detail::asymptotic_optimism(hm.H, omega, V), 4.0, 1e-8);
+}
+
+SelectOptions quick() {
+  SelectOptions o;
+  o.fit.ci = Intervals::none;
+  return o;
+}
+
+TEST(GmwmSelect, MissesNoTrueComponentOfTheCourseExample) {
+  // The course's example (issue 11): WN 1 + AR1(φ 0.9, σ² 0.1) + RW 1e-4, N = 1e5, fixed seed;
+  // maximal model WN + 2·AR1 + RW (11 candidates).
+  const auto x = testing::simulate("WN(1)+AR1(phi=0.9,sigma2=0.1)+RW(1e-4)", 100000, 11);
+  SeriesView v;
+  v.samples = x;
+  const Selection s = select(v, process::Model::parse("WN+2*AR1+RW"), quick());
+  ASSERT_EQ(s.candidates.size(), 11u);
+  // No true component missing (the underfit the Monte Carlo bounds); spare ones are possible.
+  const auto& sel = s.candidates[s.selected];
+  EXPECT_TRUE(sel.eligible);
+  const auto sel_key = structure_key(sel.model);
+  EXPECT_THAT(sel_key, HasSubstr("AR1"));
+  EXPECT_THAT(sel_key, HasSubstr("WN"));
+  EXPECT_EQ(s.fit.status, Status::ok) << s.fit.message;
+  for (std::size_t i = 0; i < s.candidates.size(); ++i) {
+    const auto& c = s.candidates[i];
+    EXPECT_EQ(c.rank, static_cast<int>(i + 1));
+    EXPECT_GE(c.optimism, 0.0) << c.text;
+    EXPECT_NEAR(c.criterion, c.objective + c.optimism, 1e-12 * std::abs(c.criterion));
+    if (i > 0) {
+      EXPECT_LE(s.candidates[i - 1].criterion, c.criterion);
+    }
+    // The truth is equivalent to the selected model; models with nothing for the slow part (no
+    // RW, no second AR1) or without the white noise are far worse than sampling noise allows.
+    const auto k = structure_key(c.model);
+    if (k == "AR1+RW+WN") {
+      EXPECT_TRUE(c.equivalent);
+    }
+    if (k == "AR1+WN" || k == "AR1+AR1" || k == "AR1+RW" || k == "RW+WN") {
+      EXPECT_FALSE(c.equivalent) << c.text;
+    }
+  }
+  EXPECT_TRUE(s.candidates[s.selected].equivalent);
+  // The Ω is the maximal model's, for every candidate.
+  EXPECT_EQ(s.omega.rows(), s.maximal.last_level - s.maximal.first_level + 1);
+}
+
+TEST(GmwmSelect, ADegenerateCandidateIsNotSelected) {
+  // White noise only: the GM of WN + GM has nothing to fit (absorbed or negligible).
+  const auto x = testing::simulate("WN(1)", 50000, 3);
+  SeriesView v;
+  v.samples = x;
+  const Selection s = select(v, process::Model::parse("WN+GM"), quick());
+  ASSERT_EQ(s.candidates.size(), 3u);
+  EXPECT_EQ(s.candidates[s.selected].text, "WN");
+  for (const auto& c : s.candidates)
+    if (c.text != "WN") {
+      EXPECT_FALSE(c.eligible && c.criterion < s.candidates[s.selected].criterion) << c.text;
+    }
+}
+
+TEST(GmwmSelect, OrderOfTheMaximalModelDoesNotMatter) {
+  const auto x = testing::simulate("WN(1)+AR1(phi=0.95,sigma2=0.05)+RW(1e-5)", 40000, 21);
+  SeriesView v;
+  v.samples = x;
+  const Selection a = select(v, process::Model::parse("WN+2*AR1+RW"), quick());
+  const Selection b = select(v, process::Model::parse("AR1+RW+AR1+WN"), quick());
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  for (std::size_t i = 0; i < a.candidates.size(); ++i) {
+    const auto& ca = a.candidates[i];
+    const auto& cb = b.candidates[i];
+    EXPECT_EQ(structure_key(ca.model), structure_key(cb.model));
+    EXPECT_NEAR(ca.criterion, cb.criterion, 1e-9 * std::abs(ca.criterion)) << ca.text;
+    EXPECT_NEAR(ca.optimism, cb.optimism, 1e-6 * std::max(1.0, ca.optimism)) << ca.text;
+    EXPECT_EQ(ca.equivalent, cb.equivalent) << ca.text;
+    EXPECT_EQ(ca.status, cb.status) << ca.text;
+  }
+  EXPECT_EQ(a.selected, b.selected);
+}
+
+TEST(GmwmSelect, SmallestAdequateTakesTheFewestParametersThatPassTheJTest) {
+  const auto x = testing::simulate("WN(1)+AR1(phi=0.9,sigma2=0.1)+RW(1e-4)", 100000, 11);
+  SeriesView v;
+  v.samples = x;
+  SelectOptions o = quick();
+  o.criterion = Criterion::smallest_adequate;
+  const Selection s = select(v, process::Model::parse("WN+2*AR1+RW"), o);
+  const auto& sel = s.candidates[s.selected];
+  ASSERT_TRUE(sel.j_test.computed);
+  EXPECT_GT(sel.j_test.p_value, o.fit.alpha);
+  for (const auto& c : s.candidates) {
+    if (c.eligible && c.j_test.computed && c.j_test.p_value > o.fit.alpha) {
+      EXPECT_GE(c.parameters, sel.parameters) << c.text;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace latent::gmwm
