@@ -26,6 +26,7 @@ int run_command_line(int argc, const char* const* argv) {
   register_wv_command(app);
   register_simulate_command(app);
   register_fit_command(app);
+  register_select_command(app);
   register_kf_command(app);
   try {
     app.parse(argc, argv);

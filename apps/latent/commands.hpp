@@ -8,4 +8,5 @@ void register_allan_command(CLI::App& app);
 void register_wv_command(CLI::App& app);
 void register_simulate_command(CLI::App& app);
 void register_fit_command(CLI::App& app);
+void register_select_command(CLI::App& app);
 void register_kf_command(CLI::App& app);

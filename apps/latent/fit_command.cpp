@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "fit_report.hpp"
+#include "gmwm_args.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/message.hpp"
 #include "latent/core/units.hpp"
@@ -28,79 +29,21 @@ namespace {
 struct FitArgs {
   std::string model;
   std::string method = "gmwm";
-  std::string weights = "diagonal";
-  std::string ci = "asymptotic";
-  int bootstrap_replicates = 100;
-  bool robust = false;
-  double eff = 0.6;
-  std::string levels;
+  GmwmArgs g;
   std::string start;
-  std::uint64_t seed = 1;
-  bool imu_constraints = false;
-  double confidence = 0.95;
   std::string kalibr;
   std::string rostopic = "/imu0";
   std::string model_out;
-  int threads = 0;
   bool strict = false;
 };
 
-gmwm::Options gmwm_options(const FitArgs& a) {
-  gmwm::Options o;
-  if (a.weights == "diagonal")
-    o.weights = gmwm::Weights::diagonal;
-  else if (a.weights == "diagonal-ci-width")
-    o.weights = gmwm::Weights::diagonal_ci_width;
-  else if (a.weights == "diagonal-eta3")
-    o.weights = gmwm::Weights::diagonal_eta3;
-  else if (a.weights == "optimal")
-    o.weights = gmwm::Weights::optimal;
-  else if (a.weights == "bootstrap")
-    o.weights = gmwm::Weights::bootstrap;
-  else if (a.weights == "identity")
-    o.weights = gmwm::Weights::identity;
-  if (a.ci == "asymptotic")
-    o.ci = gmwm::Intervals::asymptotic;
-  else if (a.ci == "bootstrap")
-    o.ci = gmwm::Intervals::bootstrap;
-  else
-    o.ci = gmwm::Intervals::none;
-  o.bootstrap_replicates = a.bootstrap_replicates;
-  o.alpha = 1.0 - a.confidence;
-  o.robust = a.robust;
-  o.efficiency = a.eff;
-  o.seed = a.seed;
-  o.imu_constraints = a.imu_constraints;
-  o.threads = a.threads;
-  if (!a.levels.empty()) {
-    // "A-B" (1-based, inclusive) or "B" (levels 1..B).
-    int lo = 1, hi = 0;
-    const auto dash = a.levels.find('-');
-    try {
-      if (dash == std::string::npos) {
-        hi = std::stoi(a.levels);
-      } else {
-        lo = std::stoi(a.levels.substr(0, dash));
-        hi = std::stoi(a.levels.substr(dash + 1));
-      }
-    } catch (const std::exception&) {
-      lo = hi = 0;
-    }
-    if (lo < 1 || hi < lo)
-      throw UsageError("--levels " + a.levels + ": expected B or A-B with 1 ≤ A ≤ B (1-based)");
-    o.first_level = lo;
-    o.last_level = hi;
-  }
-  return o;
-}
-
 void check_args(const FitArgs& a) {
   if (a.method != "gmwm") {
-    if (a.robust) throw UsageError("--robust applies to --method gmwm only");
-    if (a.weights != "diagonal" || a.ci != "asymptotic" || !a.levels.empty())
+    if (a.g.robust) throw UsageError("--robust applies to --method gmwm only");
+    if (a.g.weights != "diagonal" || a.g.ci != "asymptotic" || !a.g.levels.empty())
       throw UsageError("--weights, --ci and --levels apply to --method gmwm only");
   }
-  (void)gmwm_options(a);  // --levels
+  (void)gmwm_options(a.g);  // --levels
 }
 
 // The components' codes in canonical order ("GM,RW,WN"): the structure of a model, whatever the
@@ -131,14 +74,14 @@ ColumnFit fit_column(const Series& s, const FitArgs& a) {
     model = std::move(start);
   }
   if (a.method == "gmwm") {
-    gmwm::Options o = gmwm_options(a);
+    gmwm::Options o = gmwm_options(a.g);
     o.use_start = with_start;
     return from_gmwm(s, gmwm::fit(s.view(), model, o));
   }
   if (a.method == "mle") {
     statespace::MleOptions o;
-    o.confidence = a.confidence;
-    return from_mle(s, statespace::fit_mle(s.view(), model, o), a.confidence);
+    o.confidence = a.g.confidence;
+    return from_mle(s, statespace::fit_mle(s.view(), model, o), a.g.confidence);
   }
   statespace::EmOptions o;
   return from_em(s, statespace::fit_em(s.view(), model, o));
@@ -235,15 +178,7 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
   j["file"] = in.path;
   j["method"] = a.method;
   j["model"] = a.model;
-  j["settings"] = {{"weights", a.weights},
-                   {"ci", a.ci},
-                   {"bootstrap_replicates", a.bootstrap_replicates},
-                   {"robust", a.robust},
-                   {"efficiency", a.eff},
-                   {"levels", a.levels},
-                   {"seed", a.seed},
-                   {"confidence", a.confidence},
-                   {"imu_constraints", a.imu_constraints}};
+  j["settings"] = gmwm_settings_json(a.g);
   for (const auto& fc : fits) j["columns"].push_back(fc.json);
 
   // One rule for every method: a failed fit writes no file (exit 3); the terminal still shows it.
@@ -264,7 +199,7 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
   auto csv = [&] { return fits_csv(fits); };
   auto table = [&] {
     for (std::size_t c = 0; c < fits.size(); ++c) {
-      print_fit(fits[c], a.confidence);
+      print_fit(fits[c], a.g.confidence);
       if (c + 1 < fits.size()) fmt::print("\n");
     }
   };
@@ -306,31 +241,8 @@ void register_fit_command(CLI::App& app) {
   cmd->add_option("--method", a->method, "gmwm | mle | em")
       ->check(CLI::IsMember({"gmwm", "mle", "em"}))
       ->capture_default_str();
-  cmd->add_option("--weights", a->weights,
-                  "GMWM weighting Ω: diagonal (two-step, diag of the analytic V) | optimal "
-                  "(two-step, full V) | bootstrap (two-step, simulated V) | diagonal-ci-width "
-                  "(one-step, diag 1/(ci_high − ci_low)² of the WV's intervals: the R package "
-                  "simts' Ω, tested against its output) | diagonal-eta3 (one-step, diag "
-                  "η/(2ν̂²)) | identity")
-      ->check(CLI::IsMember(
-          {"diagonal", "diagonal-ci-width", "diagonal-eta3", "optimal", "bootstrap", "identity"}))
-      ->capture_default_str();
-  cmd->add_option("--ci", a->ci, "Intervals: asymptotic | bootstrap | none")
-      ->check(CLI::IsMember({"asymptotic", "bootstrap", "none"}))
-      ->capture_default_str();
-  cmd->add_option("--bootstrap-replicates", a->bootstrap_replicates,
-                  "B for bootstrap weights/intervals (10–100000)")
-      ->check(integer_in(10, 100000))
-      ->capture_default_str();
-  cmd->add_flag("--robust", a->robust, "Robust GMWM (biweight wavelet variance)");
-  add_efficiency_option(*cmd, a->eff);
-  cmd->add_option("--levels", a->levels, "Fit WV levels B or A-B only (1-based)");
+  add_gmwm_args(*cmd, a->g);
   cmd->add_option("--start", a->start, "Starting values: model text with values, or @FILE");
-  cmd->add_option("--seed", a->seed, "Seed of every random stream (bootstrap), 0 … 2^64−1")
-      ->check(uint64_text())
-      ->capture_default_str();
-  cmd->add_flag("--imu-constraints", a->imu_constraints, "AR1/MA1 coefficients in (0, 1)");
-  add_confidence_option(*cmd, a->confidence);
   cmd->add_option("--kalibr", a->kalibr,
                   "Write a Kalibr imu.yaml (needs gyro*/acc* columns and WN+RW in the model)")
       ->check(file_name());
@@ -339,8 +251,6 @@ void register_fit_command(CLI::App& app) {
   cmd->add_option("--model-out", a->model_out,
                   "Write the fitted model text (accepted by simulate --model @FILE)")
       ->check(file_name());
-  cmd->add_option("--threads", a->threads, "OpenMP threads for the bootstrap (0 = all, ≤ 1024)")
-      ->check(integer_in(0, 1024));
   cmd->add_flag(
       "--strict", a->strict,
       "Grade the fits in the exit code: 0 only if every column is ok, 4 if a parameter "

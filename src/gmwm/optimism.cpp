@@ -49,23 +49,40 @@ HatMatrix hat_matrix(const process::Model& m0, std::span<const double> taus,
   }
   process::Model m(m0);
   const Eigen::VectorXd u0 = m.to_unconstrained();
-  const Eigen::MatrixXd A = jacobian_u(m, u0, taus, free);
+  Eigen::MatrixXd A = jacobian_u(m, u0, taus, free);
   m.set_from_unconstrained(u0);
   const Eigen::VectorXd w = omega * (m.wavelet_variance(taus) - nu_hat);
   const auto nf = static_cast<Eigen::Index>(free.size());
   Eigen::MatrixXd D(nf, nf);
+  // Which parameters are on the identity scale (a drift's ω): their step is relative to |ω|.
+  std::vector<bool> identity_scale;
+  for (std::size_t k = 0; k < m.size(); ++k)
+    for (std::size_t i = 0; i < m[k].size(); ++i)
+      identity_scale.push_back(m[k].domain(i) == process::Domain::real);
   for (Eigen::Index l = 0; l < nf; ++l) {
-    // u is a log for variances and β: a step of 1e-4 is a relative change of 1e-4 in θ.
-    const double h = 1e-4 * std::max(1.0, std::abs(u0(free[static_cast<std::size_t>(l)])));
+    // u is a log (or a logit-like map) for every other parameter: a step of 1e-4 there is a
+    // relative change of about 1e-4 in θ.
+    const auto k = free[static_cast<std::size_t>(l)];
+    const double h = identity_scale[static_cast<std::size_t>(k)]
+                         ? 1e-4 * (u0(k) != 0.0 ? std::abs(u0(k)) : 1e-8)
+                         : 1e-4 * std::max(1.0, std::abs(u0(k)));
     Eigen::VectorXd up = u0, dn = u0;
-    up(free[static_cast<std::size_t>(l)]) += h;
-    dn(free[static_cast<std::size_t>(l)]) -= h;
+    up(k) += h;
+    dn(k) -= h;
     const Eigen::MatrixXd dA =
         (jacobian_u(m, up, taus, free) - jacobian_u(m, dn, taus, free)) / (2 * h);
     D.col(l) = dA.transpose() * w;
   }
   D = 0.5 * (D + D.transpose());
-  const Eigen::MatrixXd G = A.transpose() * omega * A;
+  // H is invariant to a rescaling of the parameters; scale each column of A to unit Ω-norm so
+  // that the definiteness checks and the pseudo-inverse see comparable eigenvalues (a drift's ω
+  // on the identity scale has an Ω-norm ~1e10 times a log variance's).
+  Eigen::MatrixXd G = A.transpose() * omega * A;
+  Eigen::VectorXd sc(nf);
+  for (Eigen::Index l = 0; l < nf; ++l) sc(l) = G(l, l) > 0 ? 1.0 / std::sqrt(G(l, l)) : 1.0;
+  A = A * sc.asDiagonal();
+  G = sc.asDiagonal() * G * sc.asDiagonal();
+  D = sc.asDiagonal() * D * sc.asDiagonal();
   Eigen::MatrixXd M = G + D;
   Eigen::LDLT<Eigen::MatrixXd> ldlt(M);
   bool pd = ldlt.info() == Eigen::Success && ldlt.isPositive();

@@ -44,12 +44,23 @@ void validate(const SelectOptions& o) {
         "model's fit, so choose how that fit weights (diagonal, optimal, ...)");
 }
 
-// Indices (into m's parameters) that the fit left free: not at a bound, not held.
-std::vector<Eigen::Index> free_parameters(const Fit& f) {
-  std::vector<Eigen::Index> free;
-  for (std::size_t i = 0; i < f.parameters.size(); ++i)
-    if (!f.parameters[i].at_bound) free.push_back(static_cast<Eigen::Index>(i));
-  return free;
+// The fit's model in canonical order (so that results do not depend on the order of the
+// components, to the last bit), and the indices of its parameters that the fit left free (not at
+// a bound, not held).
+struct CanonicalFit {
+  process::Model model;
+  std::vector<Eigen::Index> free, held;
+};
+CanonicalFit canonical_fit(const Fit& f) {
+  CanonicalFit c{f.model.canonical_order(), {}, {}};
+  const auto perm = f.model.canonical_permutation();
+  Eigen::Index j = 0;
+  for (std::size_t k = 0; k < perm.size(); ++k) {
+    const auto off = f.model.parameter_offset(perm[k]);
+    for (std::size_t i = 0; i < f.model[perm[k]].size(); ++i, ++j)
+      (f.parameters[off + i].at_bound ? c.held : c.free).push_back(j);
+  }
+  return c;
 }
 
 struct Scored {
@@ -199,21 +210,18 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
       c.degenerate = std::any_of(f.parameters.begin(), f.parameters.end(),
                                  [](const ParameterEstimate& p) { return p.at_bound; });
       c.eligible = c.status == Status::ok && !c.degenerate;
-      const auto free = free_parameters(f);
-      s.H = detail::hat_matrix(f.model, taus, nu_hat, out.omega, free).H;
-      s.r = nu_hat - f.model.wavelet_variance(taus);
+      const CanonicalFit cf = canonical_fit(f);
+      s.H = detail::hat_matrix(cf.model, taus, nu_hat, out.omega, cf.free).H;
+      s.r = nu_hat - cf.model.wavelet_variance(taus);
       if (opt.optimism == Optimism::asymptotic) {
         c.optimism = detail::asymptotic_optimism(s.H, out.omega, out.wv_covariance);
       } else {
         const auto B = nu_star.rows();
         Eigen::MatrixXd fitted_star(B, L);
         for (Eigen::Index b = 0; b < B; ++b) {
-          process::Model m(f.model);
+          process::Model m(cf.model);
           const Eigen::VectorXd nu_b = nu_star.row(b).transpose();
-          std::vector<Eigen::Index> held;
-          for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(f.parameters.size()); ++k)
-            if (f.parameters[static_cast<std::size_t>(k)].at_bound) held.push_back(k);
-          detail::optimise(m, taus, nu_b, R, opt.fit.max_iterations, held);
+          detail::optimise(m, taus, nu_b, R, opt.fit.max_iterations, cf.held);
           fitted_star.row(b) = m.wavelet_variance(taus).transpose();
         }
         c.optimism = detail::bootstrap_optimism(nu_star, fitted_star, out.omega);

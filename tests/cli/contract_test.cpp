@@ -305,13 +305,29 @@ TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
       {"17", "wv {w.csv} --rate 1 --levels 0", 1, "expected an integer in [1, 62]"},
       {"17", "fit {w.csv} --rate 1 --model WN --bootstrap-replicates 5", 1,
        "expected an integer in [10, 100000]"},
+      // Issue 11: model selection.
+      {"11", "select {w.csv} --rate 1 --model WN -o {new.json}", 2, "expected at least two"},
+      {"11", "select {w.csv} --rate 1 --model 'WN+64*GM+64*AR1' -o {new.json}", 2,
+       "expected at most 1024"},
+      {"11", "select {w.csv} --rate 1 --model WN+WN -o {new.json}", 2, "not identifiable"},
+      {"11", "select {w.csv} --rate 1 --model WN+RW --criterion aic", 1, "smallest-adequate"},
+      {"11", "select {w.csv} --rate 1 --model WN+RW --optimism-replicates 5", 1,
+       "expected an integer in [10, 100000]"},
+      {"11", "select {const.csv} --rate 1 --model WN+RW -o {new.json}", 2, "constant"},
+      {"11", "select {w.csv} --rate 1 --model WN+RW --model-out {hard.csv}", 2,
+       "is the input file"},
+      {"11", "select {w.csv} --rate 1 --model WN+RW --levels 3-1", 1, "expected B or A-B"},
   };
   for (const auto& c : cases) check(c);
 }
 
 // Row 15: the same contract for every verb that reads a recording.
 TEST_F(CliContract, EveryVerbTreatsRateInputAndOutputAlike) {
-  const std::vector<std::string> verbs = {"info", "allan", "wv", "fit --model WN",
+  const std::vector<std::string> verbs = {"info",
+                                          "allan",
+                                          "wv",
+                                          "fit --model WN",
+                                          "select --model WN+RW",
                                           "kf --model {k_norate.yaml}"};
   for (const auto& v : verbs) {
     for (const char* rate : {"nan", "0", "-5", "inf", "-inf", "1e400"})

@@ -1,0 +1,231 @@
+// latent select FILE --model MAXIMAL: rank every distinct sub-model of a maximal model per column
+// (WVIC or the smallest adequate model, MATHS 4.6) and fit the selected one with intervals.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "fit_report.hpp"
+#include "gmwm_args.hpp"
+#include "latent/core/error.hpp"
+#include "latent/gmwm/select.hpp"
+#include "model_arg.hpp"
+#include "text_table.hpp"
+
+namespace latent::cli {
+namespace {
+
+struct SelectArgs {
+  std::string model;
+  GmwmArgs g;
+  std::string criterion = "wvic";
+  std::string optimism = "asymptotic";
+  int optimism_replicates = 100;
+  std::string model_out;
+};
+
+struct ColumnSelection {
+  gmwm::Selection s;
+  ColumnFit fit;  // the selected model's fit, as `fit` reports it
+};
+
+gmwm::SelectOptions select_options(const SelectArgs& a) {
+  gmwm::SelectOptions o;
+  o.fit = gmwm_options(a.g);
+  o.criterion = a.criterion == "wvic" ? gmwm::Criterion::wvic : gmwm::Criterion::smallest_adequate;
+  o.optimism = a.optimism == "asymptotic" ? gmwm::Optimism::asymptotic : gmwm::Optimism::bootstrap;
+  o.optimism_replicates = a.optimism_replicates;
+  return o;
+}
+
+std::string status_cell(const gmwm::Candidate& c) {
+  std::string s(to_string(c.status));
+  if (c.degenerate) s += " (degenerate)";
+  return s;
+}
+
+nlohmann::json candidate_json(const gmwm::Candidate& c, bool selected) {
+  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"rank", c.rank},
+          {"model", c.text},
+          {"parameters", c.parameters},
+          {"objective", finite(c.objective)},
+          {"optimism", finite(c.optimism)},
+          {"criterion", finite(c.criterion)},
+          {"j_test",
+           {{"computed", c.j_test.computed},
+            {"statistic", finite(c.j_test.statistic)},
+            {"dof", c.j_test.dof},
+            {"p_value", finite(c.j_test.p_value)}}},
+          {"status", std::string(to_string(c.status))},
+          {"message", c.message},
+          {"degenerate", c.degenerate},
+          {"eligible", c.eligible},
+          {"equivalent", c.equivalent},
+          {"selected", selected},
+          {"fitted_model", c.model.to_string()}};
+}
+
+nlohmann::json column_json(const Series& col, const ColumnSelection& cs) {
+  const auto& s = cs.s;
+  nlohmann::json j;
+  j["column"] = col.name;
+  j["unit"] = col.unit;
+  j["n"] = col.size();
+  j["rate_hz"] = col.rate_hz;
+  j["status"] = std::string(to_string(s.status));
+  j["message"] = s.message;
+  j["selected"] = s.candidates[s.selected].text;
+  for (std::size_t i = 0; i < s.candidates.size(); ++i)
+    j["candidates"].push_back(candidate_json(s.candidates[i], i == s.selected));
+  j["fit"] = cs.fit.json;
+  j["timings_s"] = {{"wavelet_variance", s.timings.wavelet_variance},
+                    {"maximal", s.timings.maximal},
+                    {"candidates", s.timings.candidates},
+                    {"final_fit", s.timings.final_fit},
+                    {"total", s.timings.total}};
+  return j;
+}
+
+std::string selections_csv(const std::vector<Series>& cols,
+                           const std::vector<ColumnSelection>& sel) {
+  std::string out =
+      "column,rank,model,parameters,objective,optimism,criterion,j_statistic,j_dof,j_p_value,"
+      "status,degenerate,equivalent,selected\n";
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    const auto& s = sel[c].s;
+    for (std::size_t i = 0; i < s.candidates.size(); ++i) {
+      const auto& k = s.candidates[i];
+      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", cols[c].name, k.rank,
+                         k.text, k.parameters, exact(k.objective), exact(k.optimism),
+                         exact(k.criterion), k.j_test.computed ? exact(k.j_test.statistic) : "",
+                         k.j_test.computed ? std::to_string(k.j_test.dof) : "",
+                         k.j_test.computed ? exact(k.j_test.p_value) : "", to_string(k.status),
+                         k.degenerate ? 1 : 0, k.equivalent ? 1 : 0, i == s.selected ? 1 : 0);
+    }
+  }
+  return out;
+}
+
+void print_selection(const Series& col, const ColumnSelection& cs, const SelectArgs& a) {
+  const auto& s = cs.s;
+  fmt::print("column '{}': {} candidates, sub-models of {}; criterion {}, optimism {}\n", col.name,
+             s.candidates.size(), a.model, a.criterion, a.optimism);
+  TextTable t({"rank", "model", "p", "objective", "optimism", "WVIC", "J", "dof", "p-value",
+               "status", "equivalent"});
+  for (std::size_t i = 0; i < s.candidates.size(); ++i) {
+    const auto& k = s.candidates[i];
+    t.add_row({std::to_string(k.rank), k.text, std::to_string(k.parameters), num(k.objective, 5),
+               num(k.optimism, 4), num(k.criterion, 5),
+               k.j_test.computed ? num(k.j_test.statistic, 4) : "-",
+               k.j_test.computed ? std::to_string(k.j_test.dof) : "-",
+               k.j_test.computed ? num(k.j_test.p_value, 3) : "-", status_cell(k),
+               i == s.selected ? "selected" : (k.equivalent ? "yes" : "")});
+  }
+  t.print();
+  std::size_t n_eq = 0;
+  for (const auto& k : s.candidates) n_eq += k.equivalent;
+  fmt::print("  selected: {} ({} other candidate{} equivalent){}\n\n",
+             s.candidates[s.selected].text, n_eq - 1, n_eq == 2 ? "" : "s",
+             s.message.empty() ? "" : "; " + s.message);
+  print_fit(cs.fit, a.g.confidence);
+}
+
+void run(const InputArgs& in, const SelectArgs& a, const OutputArgs& out) {
+  const gmwm::SelectOptions opt = select_options(a);  // --levels (exit 1)
+  std::vector<std::string> inputs = {in.path};
+  for (const auto& file : model_arg_files(a.model)) inputs.push_back(file);
+  if (!begin_run(out, {{"--model-out", a.model_out}}, inputs)) return;
+  if (a.model.empty() || a.model[0] != '@') {
+    const auto maximal = parse_model_text(a.model);
+    (void)gmwm::sub_models(maximal);  // a single component or too many candidates: exit 2 now
+  }
+  const io::SeriesFile f = load_input(in);
+  const auto& cols = f.series;
+  std::vector<ColumnSelection> sel(cols.size());
+  // Columns one after the other; the candidates of each run in parallel.
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    const process::Model maximal = parse_model_arg(a.model, cols[c].name);
+    sel[c].s = gmwm::select(cols[c].view(), maximal, opt);
+    sel[c].fit = from_gmwm(cols[c], sel[c].s.fit);
+    fmt::print(stderr, "latent: selected {} for '{}' ({} samples) among {} candidates in {} s\n",
+               sel[c].s.candidates[sel[c].s.selected].text, cols[c].name, cols[c].size(),
+               sel[c].s.candidates.size(), num(sel[c].s.timings.total, 3));
+  }
+
+  nlohmann::json j;
+  j["file"] = in.path;
+  j["command"] = "select";
+  j["model"] = a.model;
+  j["criterion"] = a.criterion;
+  j["optimism"] = a.optimism;
+  j["settings"] = gmwm_settings_json(a.g);
+  j["settings"]["optimism_replicates"] = a.optimism_replicates;
+  for (std::size_t c = 0; c < cols.size(); ++c)
+    j["columns"].push_back(column_json(cols[c], sel[c]));
+
+  std::string failure;
+  for (std::size_t c = 0; c < cols.size() && failure.empty(); ++c) {
+    if (sel[c].fit.failed())
+      failure = "column '" + cols[c].name + "': selected " +
+                sel[c].s.candidates[sel[c].s.selected].text + ": " + sel[c].fit.status_text();
+  }
+  if (failure.empty() && !a.model_out.empty()) {
+    std::string text = "# selected by latent select --model \"" + a.model + "\" --criterion " +
+                       a.criterion + " on " + in.path + "\n";
+    for (std::size_t c = 0; c < cols.size(); ++c)
+      text += (cols.size() > 1 ? cols[c].name + ": " : "") + sel[c].fit.model_text + "\n";
+    write_output(a.model_out, text);
+  }
+  auto csv = [&] { return selections_csv(cols, sel); };
+  auto table = [&] {
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      print_selection(cols[c], sel[c], a);
+      if (c + 1 < cols.size()) fmt::print("\n");
+    }
+  };
+  emit_or_fail(out, j, csv, table, failure);
+}
+
+}  // namespace
+}  // namespace latent::cli
+
+void register_select_command(CLI::App& app) {
+  using namespace latent::cli;
+  auto* cmd = app.add_subcommand(
+      "select",
+      "Rank every sub-model of a maximal model per column (WVIC) and fit the selected one");
+  auto in = std::make_shared<InputArgs>();
+  auto a = std::make_shared<SelectArgs>();
+  auto out = std::make_shared<OutputArgs>();
+  add_input_args(*cmd, *in);
+  cmd->add_option("--model", a->model,
+                  "Maximal model, e.g. \"QN+WN+RW+DR+3*GM\" (k*GM: 0..k GMs), or @FILE; at most " +
+                      std::to_string(latent::gmwm::kMaxCandidates) + " candidates")
+      ->required();
+  cmd->add_option("--criterion", a->criterion,
+                  "wvic (smallest WVIC) | smallest-adequate (fewest parameters among the "
+                  "candidates whose J-test p-value exceeds 1 − confidence; ties by WVIC)")
+      ->check(CLI::IsMember({"wvic", "smallest-adequate"}))
+      ->capture_default_str();
+  cmd->add_option("--optimism", a->optimism,
+                  "asymptotic (implicit-function sensitivity, never negative) | bootstrap "
+                  "(--optimism-replicates series simulated from the maximal model's fit, seeded)")
+      ->check(CLI::IsMember({"asymptotic", "bootstrap"}))
+      ->capture_default_str();
+  cmd->add_option("--optimism-replicates", a->optimism_replicates,
+                  "B for --optimism bootstrap (10–100000)")
+      ->check(integer_in(10, 100000))
+      ->capture_default_str();
+  add_gmwm_args(*cmd, a->g);
+  cmd->add_option("--model-out", a->model_out,
+                  "Write the selected fitted model per column (accepted by fit/simulate --model "
+                  "@FILE and kf)")
+      ->check(file_name());
+  add_output_args(*cmd, *out, "the rankings and the selected fits");
+  cmd->callback([in, a, out] { run(*in, *a, *out); });
+}
