@@ -319,20 +319,7 @@ Fit fit_impl(const variance::WaveletVariance& wv, const process::Model& model_in
   out.omega_kind = opt.weights;
   out.timings.wavelet_variance = wv_seconds;
 
-  // The user's model with the fit's rate and constraints.
-  process::Model user(model_in);
-  user.set_rate_hz(wv.rate_hz);
-  if (opt.imu_constraints) {
-    for (std::size_t k = 0; k < user.size(); ++k) {
-      const auto info = user[k].parameter_info();
-      for (std::size_t i = 0; i < info.size(); ++i) {
-        if ((info[i].name == "phi" || info[i].name == "theta") &&
-            user[k].domain(i) == process::Domain::correlation) {
-          user[k].set_domain(i, process::Domain::unit);
-        }
-      }
-    }
-  }
+  const process::Model user = detail::user_model(model_in, wv.rate_hz, opt);
   const process::Model canonical0 = user.canonical_order();
 
   std::vector<double> taus(static_cast<std::size_t>(L));
@@ -518,6 +505,23 @@ Fit fit(const variance::WaveletVariance& wv, const process::Model& model, const 
 }
 
 namespace detail {
+
+process::Model user_model(const process::Model& model, double rate_hz, const Options& opt) {
+  process::Model user(model);
+  user.set_rate_hz(rate_hz);
+  if (opt.imu_constraints) {
+    for (std::size_t k = 0; k < user.size(); ++k) {
+      const auto info = user[k].parameter_info();
+      for (std::size_t i = 0; i < info.size(); ++i) {
+        if ((info[i].name == "phi" || info[i].name == "theta") &&
+            user[k].domain(i) == process::Domain::correlation) {
+          user[k].set_domain(i, process::Domain::unit);
+        }
+      }
+    }
+  }
+  return user;
+}
 
 PreparedSeries prepare_series(const SeriesView& x, const Options& opt) {
   const auto t0 = Clock::now();

@@ -319,7 +319,8 @@ void infer(const InferenceInput& in, Fit& out) {
   // matrix. A WV without its series length falls back to the χ² variances (MATHS 2.3).
   const double eff = in.wv.robust ? in.wv.efficiency : 1.0;
   const Eigen::MatrixXd V =
-      in.wv.n >= 4
+      in.covariance ? in.covariance(in.fitted)
+      : in.wv.n >= 4
           ? model_wv_covariance(in.fitted, in.wv.levels(), in.wv.n, in.first, in.last, eff)
           : Eigen::MatrixXd(
                 diagonal_weights(in.wv, in.first, in.last).diagonal().cwiseInverse().asDiagonal());
@@ -411,7 +412,8 @@ void infer(const InferenceInput& in, Fit& out) {
       v(c) = sign * std::sqrt(u);
       m.set_values(v);
       const Eigen::MatrixXd Vu =
-          model_wv_covariance(m, in.wv.levels(), in.wv.n, in.first, in.last, eff);
+          in.covariance ? in.covariance(m)
+                        : model_wv_covariance(m, in.wv.levels(), in.wv.n, in.first, in.last, eff);
       const auto sw = sandwich_covariance(A_free, in.omega, Vu);
       return std::sqrt(std::max(sw.covariance(a_c, a_c), 0.0));
     };

@@ -1,6 +1,7 @@
 #pragma once
 // Inference part of gmwm::fit (internal): sandwich covariance, intervals, J-test, bootstrap
 // intervals, and the mapping from the canonical order back to the user's.
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct InferenceInput {
   const Options& opt;
   const std::vector<Absorbed>& absorbed;  // degenerate GMs merged into another component (fitted's
                                           // component indices)
+  // V of ν̂ (over taus) under a model; empty: model_wv_covariance on wv (levels first..last). The
+  // pooled fit stacks several replicates' levels and gives their block-diagonal V.
+  std::function<Eigen::MatrixXd(const process::Model&)> covariance = {};
 };
 
 void infer(const InferenceInput& in, Fit& out);

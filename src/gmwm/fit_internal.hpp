@@ -5,6 +5,7 @@
 
 #include "latent/core/series.hpp"
 #include "latent/gmwm/fit.hpp"
+#include "latent/process/model.hpp"
 #include "latent/variance/wavelet_variance.hpp"
 
 namespace latent::gmwm::detail {
@@ -16,6 +17,9 @@ struct PreparedSeries {
   std::string unit;
   double wv_seconds = 0.0;  // time spent on the WV
 };
+
+// The user's model with a fit's rate and constraints (opt.imu_constraints: AR1/MA1 in (0, 1)).
+process::Model user_model(const process::Model& model, double rate_hz, const Options& opt);
 
 // Throws InvalidArgument for what gmwm::fit(SeriesView) refuses (rate, length, NaN, constant).
 PreparedSeries prepare_series(const SeriesView& x, const Options& opt);
