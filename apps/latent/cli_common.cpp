@@ -111,10 +111,19 @@ CLI::Validator file_name() {
       "FILE");
 }
 
-void add_input_args(CLI::App& cmd, InputArgs& a) {
-  cmd.add_option("input", a.path, "Recording: CSV/TSV (.gz), NumPy .npy, or raw .f32/.f64 binary")
-      ->required()
-      ->check(file_name());
+void add_input_args(CLI::App& cmd, InputArgs& a, bool several) {
+  if (several) {
+    cmd.add_option("input", a.paths,
+                   "Recording(s): CSV/TSV (.gz), NumPy .npy, or raw .f32/.f64 binary; several "
+                   "files are several recordings")
+        ->required()
+        ->expected(1, -1)
+        ->check(file_name());
+  } else {
+    cmd.add_option("input", a.path, "Recording: CSV/TSV (.gz), NumPy .npy, or raw .f32/.f64 binary")
+        ->required()
+        ->check(file_name());
+  }
   cmd.add_option("--rate", a.rate_hz, "Sampling rate [Hz] (default: inferred from --time-column)")
       ->check(positive_finite("Hz"));
   cmd.add_option("--columns,--column", a.columns,
@@ -134,6 +143,13 @@ void add_input_args(CLI::App& cmd, InputArgs& a) {
   cmd.add_option("--delimiter", a.delimiter,
                  "CSV delimiter: ',', ';', 'tab' or 'space' (default: detect)");
   cmd.add_flag("--no-header", a.no_header, "The CSV file has no header line");
+}
+
+void complete_inputs(InputArgs& a) {
+  if (!a.paths.empty())
+    a.path = a.paths.front();
+  else
+    a.paths = {a.path};
 }
 
 io::SeriesReadOptions to_read_options(const InputArgs& a) {

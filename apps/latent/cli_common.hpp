@@ -30,8 +30,9 @@ CLI::Validator uint64_text();  // 0 … 2^64−1, digits only
 CLI::Validator file_name();    // non-empty; "-" is standard output
 
 struct InputArgs {
-  std::string path;
-  double rate_hz = 0.0;         // --rate; 0 = from the time column
+  std::string path;                // the (first) input
+  std::vector<std::string> paths;  // every input, for verbs that take several (fit)
+  double rate_hz = 0.0;            // --rate; 0 = from the time column
   std::string columns;          // --columns / --column: names or 0-based indices, comma separated
   std::string time_column;      // --time-column
   std::string format = "auto";  // --format auto|csv|npy|raw
@@ -42,8 +43,11 @@ struct InputArgs {
   bool no_header = false;  // --no-header
 };
 
-// Adds the input file (positional) and the flags above to `cmd`.
-void add_input_args(CLI::App& cmd, InputArgs& a);
+// Adds the input file (positional) and the flags above to `cmd`; with `several`, one or more
+// input files (paths; path is then the first, set by complete_inputs()).
+void add_input_args(CLI::App& cmd, InputArgs& a, bool several = false);
+// After parsing: path = paths[0] for a verb with several inputs, paths = {path} otherwise.
+void complete_inputs(InputArgs& a);
 io::SeriesReadOptions to_read_options(const InputArgs& a);
 // An input file named on the command line must exist and be readable, and not be a directory:
 // IoError (exit 2) naming `what` and the path otherwise.

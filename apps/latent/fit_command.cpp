@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <mutex>
 
 #include <fmt/core.h>
@@ -16,6 +17,7 @@
 #include "latent/core/message.hpp"
 #include "latent/core/units.hpp"
 #include "latent/gmwm/fit.hpp"
+#include "latent/gmwm/pooled.hpp"
 #include "latent/io/atomic_file.hpp"
 #include "latent/io/kalibr.hpp"
 #include "latent/statespace/em.hpp"
@@ -35,6 +37,9 @@ struct FitArgs {
   std::string rostopic = "/imu0";
   std::string model_out;
   bool strict = false;
+  bool pool = false;
+  bool stationarity_test = false;
+  int stationarity_replicates = 100;
 };
 
 void check_args(const FitArgs& a) {
@@ -85,6 +90,62 @@ ColumnFit fit_column(const Series& s, const FitArgs& a) {
   }
   statespace::EmOptions o;
   return from_em(s, statespace::fit_em(s.view(), model, o));
+}
+
+// One column of several recordings, pooled (MGMWM): the pooled fit as `fit` reports a fit, plus
+// each replicate's share of the objective, its fit alone, and the near-stationarity test.
+ColumnFit pooled_column(const std::vector<io::SeriesFile>& files, std::size_t c,
+                        const std::vector<std::string>& paths, const FitArgs& a) {
+  const Series& s0 = files[0].series[c];
+  std::vector<SeriesView> views;
+  for (std::size_t i = 0; i < files.size(); ++i) views.push_back(files[i].series[c].view());
+  gmwm::PooledOptions o;
+  o.fit = gmwm_options(a.g);
+  o.stationarity_test = a.stationarity_test;
+  o.stationarity_replicates = a.stationarity_replicates;
+  gmwm::PooledFit p;
+  try {
+    p = gmwm::fit_pooled(views, parse_model_arg(a.model, s0.name), o);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument("column '" + s0.name + "': " + e.what());
+  }
+  ColumnFit cf = from_gmwm(s0, p.fit);
+  std::size_t total = 0;
+  nlohmann::json reps = nlohmann::json::array();
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const auto& r = p.replicates[i];
+    total += files[i].series[c].size();
+    reps.push_back({{"file", paths[i]},
+                    {"n", files[i].series[c].size()},
+                    {"objective_at_pooled", p.replicate_objectives[i]},
+                    {"alone",
+                     {{"model", r.model.to_string()},
+                      {"status", std::string(to_string(r.status))},
+                      {"objective", r.objective}}}});
+  }
+  cf.json["pooled"] = {{"replicates", reps}, {"bootstrap_replicates", p.bootstrap_replicates}};
+  cf.summary.insert(cf.summary.begin(), {"pooled", fmt::format("{} recordings, {} samples in all",
+                                                               files.size(), total)});
+  if (p.stationarity.computed) {
+    const auto& t = p.stationarity;
+    cf.json["pooled"]["stationarity_test"] = {{"statistic", t.statistic},
+                                              {"replicates", t.replicates},
+                                              {"p_value", t.p_value},
+                                              {"alpha", o.fit.alpha},
+                                              {"rejected", t.rejected}};
+    cf.summary.push_back(
+        {"near-stationarity test",
+         fmt::format("Q = {} , p = {} (B = {}): {}", num(t.statistic, 5), num(t.p_value, 3),
+                     t.replicates,
+                     t.rejected ? "rejected, the recordings are not one process (nearly "
+                                  "stationary); the pooled model is their compromise"
+                                : "not rejected, the recordings are consistent with one process")});
+  }
+  std::string shares;
+  for (std::size_t i = 0; i < files.size(); ++i)
+    shares += (i ? ", " : "") + num(p.replicate_objectives[i], 4);
+  cf.summary.push_back({"objective per recording", shares});
+  return cf;
 }
 
 // SI factor for a rate unit of a gyro (→ rad/s) or an accelerometer (→ m/s²).
@@ -147,15 +208,52 @@ std::string kalibr_text(const FitArgs& a, const std::vector<Series>& cols,
 
 void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
   check_args(a);
-  std::vector<std::string> inputs = {in.path};
+  if (a.pool && in.paths.size() < 2)
+    throw UsageError("--pool: one input file; expected two or more recordings of the sensor");
+  if (a.pool && a.method != "gmwm") throw UsageError("--pool applies to --method gmwm only");
+  if (a.stationarity_test && !a.pool) throw UsageError("--stationarity-test needs --pool");
+  if (in.paths.size() > 1 && !a.pool && !a.kalibr.empty())
+    throw UsageError(
+        "--kalibr: several files without --pool give one fit per file; pass one file "
+        "or --pool");
+  std::vector<std::string> inputs = in.paths;
   for (const auto* arg : {&a.model, &a.start})
     for (const auto& file : model_arg_files(*arg)) inputs.push_back(file);
   if (!begin_run(out, {{"--model-out", a.model_out}, {"--kalibr", a.kalibr}}, inputs)) return;
   // Parse the model once up front so that a bad model text fails before any reading.
   if (a.model.empty() || a.model[0] != '@') (void)parse_model_text(a.model);
   if (!a.start.empty() && a.start[0] != '@') (void)parse_model_text(a.start);
-  const io::SeriesFile f = load_input(in);
-  const auto& cols = f.series;
+  std::vector<io::SeriesFile> files;
+  for (const auto& path : in.paths) {
+    InputArgs one = in;
+    one.path = path;
+    files.push_back(load_input(one));
+  }
+  // Pooled: the columns of the first file, matched by name in the others. Several files without
+  // --pool: every column of every file, named "<file stem>/<column>".
+  std::vector<Series> cols;
+  if (a.pool) {
+    for (std::size_t i = 1; i < files.size(); ++i) {
+      if (files[i].series.size() != files[0].series.size())
+        throw InvalidArgument(fmt::format("{}: {} column(s) selected, but {} has {}", in.paths[i],
+                                          files[i].series.size(), in.paths[0],
+                                          files[0].series.size()));
+      for (std::size_t c = 0; c < files[0].series.size(); ++c)
+        if (files[i].series[c].name != files[0].series[c].name)
+          throw InvalidArgument(fmt::format(
+              "{}: column {} is '{}', but '{}' in {}; expected the same columns in every "
+              "recording (select them with --columns)",
+              in.paths[i], c + 1, files[i].series[c].name, files[0].series[c].name, in.paths[0]));
+    }
+    cols = files[0].series;
+  } else {
+    for (std::size_t i = 0; i < files.size(); ++i)
+      for (auto s : files[i].series) {
+        if (files.size() > 1)
+          s.name = std::filesystem::path(in.paths[i]).stem().string() + "/" + s.name;
+        cols.push_back(std::move(s));
+      }
+  }
   std::vector<ColumnFit> fits(cols.size());
   std::vector<std::exception_ptr> errors(cols.size());
   std::mutex print_mutex;
@@ -163,7 +261,7 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t c = 0; c < cols.size(); ++c) {
     try {
-      fits[c] = fit_column(cols[c], a);
+      fits[c] = a.pool ? pooled_column(files, c, in.paths, a) : fit_column(cols[c], a);
       std::lock_guard<std::mutex> lock(print_mutex);
       fmt::print(stderr, "latent: fitted '{}' ({} samples) by {} in {} s: {}\n", cols[c].name,
                  cols[c].size(), a.method, num(fits[c].elapsed_s, 3), fits[c].status_text());
@@ -176,6 +274,8 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
 
   nlohmann::json j;
   j["file"] = in.path;
+  if (in.paths.size() > 1) j["files"] = in.paths;
+  j["pooled"] = a.pool;
   j["method"] = a.method;
   j["model"] = a.model;
   j["settings"] = gmwm_settings_json(a.g);
@@ -234,7 +334,7 @@ void register_fit_command(CLI::App& app) {
   auto in = std::make_shared<InputArgs>();
   auto a = std::make_shared<FitArgs>();
   auto out = std::make_shared<OutputArgs>();
-  add_input_args(*cmd, *in);
+  add_input_args(*cmd, *in, /*several=*/true);
   cmd->add_option("--model", a->model,
                   "Model text, e.g. \"WN+RW+3*GM\" (values ignored unless --start), or @FILE")
       ->required();
@@ -257,6 +357,19 @@ void register_fit_command(CLI::App& app) {
       "is at a bound and the others' intervals are usable, 5 if intervals are not usable "
       "(not_positive_definite, weakly_identified, ...); the output is written in all three "
       "cases");
+  cmd->add_flag("--pool", a->pool,
+                "Several recordings of one sensor: one model for all of them (MGMWM; lengths may "
+                "differ); --ci bootstrap resamples the recordings");
+  cmd->add_flag("--stationarity-test", a->stationarity_test,
+                "With --pool: test that the recordings are one process (parametric bootstrap of "
+                "the pooled objective)");
+  cmd->add_option("--stationarity-replicates", a->stationarity_replicates,
+                  "B of --stationarity-test (10–100000)")
+      ->check(integer_in(10, 100000))
+      ->capture_default_str();
   add_output_args(*cmd, *out, "the fits");
-  cmd->callback([in, a, out] { run(*in, *a, *out); });
+  cmd->callback([in, a, out] {
+    complete_inputs(*in);
+    run(*in, *a, *out);
+  });
 }

@@ -51,6 +51,12 @@ process::Model parse_model_arg(const std::string& arg, const std::string& column
   for (const auto& e : entries) {
     if (!column.empty() && e.name == column) return parse_model_text(e.text);
   }
+  // A column of one of several recordings ("imu1/gyro_x") takes the model of its column name.
+  const auto slash = column.rfind('/');
+  if (slash != std::string::npos) {
+    for (const auto& e : entries)
+      if (e.name == column.substr(slash + 1)) return parse_model_text(e.text);
+  }
   std::string names;
   for (const auto& e : entries) names += (names.empty() ? "" : ", ") + e.name;
   throw InvalidArgument(arg + ": " + std::to_string(entries.size()) +

@@ -79,6 +79,17 @@ class CliContract : public ::testing::Test {
     write_text(d / "short3.csv", s3);
     write_text(d / "z.f64", std::string(16, '\0'));
     write_text(d / "m.csv", "WN(1e-4)\n");
+    // Recordings with a time column at 1 Hz and 2 Hz, and one with another column name.
+    std::string t1 = "t,x\n", t2 = "t,x\n", y = "y\n";
+    for (int i = 0; i < 2000; ++i) {
+      const double v = std::sin(0.37 * i) + 0.01 * (i % 7);
+      t1 += std::to_string(i) + "," + std::to_string(v) + "\n";
+      t2 += std::to_string(0.5 * i) + "," + std::to_string(v) + "\n";
+      y += std::to_string(v) + "\n";
+    }
+    write_text(d / "t1.csv", t1);
+    write_text(d / "t2.csv", t2);
+    write_text(d / "y.csv", y);
     fs::create_directory(d / "adir");
     write_text(d / "k.yaml", "model: \"RW(gamma2=0.5)+WN(sigma2=2)\"\nrate: 1\n");
     write_text(d / "k_norate.yaml", "model: \"RW(gamma2=0.5)+WN(sigma2=2)\"\n");
@@ -317,6 +328,22 @@ TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
       {"11", "select {w.csv} --rate 1 --model WN+RW --model-out {hard.csv}", 2,
        "is the input file"},
       {"11", "select {w.csv} --rate 1 --model WN+RW --levels 3-1", 1, "expected B or A-B"},
+      {"11", "fit {w.csv} --rate 1 --model WN --pool -o {new.json}", 1,
+       "expected two or more recordings"},
+      {"11", "fit {w.csv} --rate 1 --model WN --stationarity-test", 1, "needs --pool"},
+      {"11", "fit {w.csv} {hard.csv} --rate 1 --model WN --pool --method mle", 1,
+       "--method gmwm only"},
+      {"11", "fit {t1.csv} {t2.csv} --time-column t --model WN --pool -o {new.json}", 2,
+       "expected one rate"},
+      {"11", "fit {w.csv} {y.csv} --rate 1 --model WN --pool -o {new.json}", 2,
+       "expected the same columns"},
+      {"11", "fit {w.csv} {y.csv} --rate 1 --model WN --pool -o {link.csv}", 2,
+       "is the input file"},
+      {"11", "fit {w.csv} {y.csv} --rate 1 --model WN+RW --kalibr {new.yaml}", 1,
+       "several files without --pool"},
+      {"11", "fit {w.csv} {nosuch.csv} --rate 1 --model WN --pool", 2, "No such file"},
+      {"11", "fit {w.csv} {w.csv} --rate 1 --model WN --pool --stationarity-replicates 3", 1,
+       "expected an integer in [10, 100000]"},
   };
   for (const auto& c : cases) check(c);
 }
