@@ -199,6 +199,41 @@ io::SeriesFile load_input(const InputArgs& a, bool require_finite) {
   return f;
 }
 
+std::vector<io::SeriesFile> load_inputs(const InputArgs& a, bool same_columns) {
+  std::vector<io::SeriesFile> files;
+  for (const auto& path : a.paths) {
+    InputArgs one = a;
+    one.path = path;
+    files.push_back(load_input(one));
+  }
+  if (!same_columns) return files;
+  for (std::size_t i = 1; i < files.size(); ++i) {
+    if (files[i].series.size() != files[0].series.size())
+      throw InvalidArgument(fmt::format("{}: {} column(s) selected, but {} has {}", a.paths[i],
+                                        files[i].series.size(), a.paths[0],
+                                        files[0].series.size()));
+    for (std::size_t c = 0; c < files[0].series.size(); ++c)
+      if (files[i].series[c].name != files[0].series[c].name)
+        throw InvalidArgument(fmt::format(
+            "{}: column {} is '{}', but '{}' in {}; expected the same columns in every "
+            "recording (select them with --columns)",
+            a.paths[i], c + 1, files[i].series[c].name, files[0].series[c].name, a.paths[0]));
+  }
+  return files;
+}
+
+std::vector<Series> input_columns(const std::vector<io::SeriesFile>& files,
+                                  const std::vector<std::string>& paths, bool pooled) {
+  if (pooled) return files[0].series;
+  std::vector<Series> cols;
+  for (std::size_t i = 0; i < files.size(); ++i)
+    for (auto s : files[i].series) {
+      if (files.size() > 1) s.name = std::filesystem::path(paths[i]).stem().string() + "/" + s.name;
+      cols.push_back(std::move(s));
+    }
+  return cols;
+}
+
 void add_output_args(CLI::App& cmd, OutputArgs& o, const std::string& what) {
   cmd.add_flag("--json", o.json, "Print " + what + " as JSON instead of a table");
   cmd.add_flag("--csv", o.csv, "Print " + what + " as CSV (with a header) instead of a table");

@@ -56,6 +56,13 @@ void require_input_file(const std::string& path, const std::string& what);
 // need finite samples: with require_finite (the default) a NaN/Inf is an error naming file, line,
 // column and value (docs/data.md: gaps are never filled silently).
 io::SeriesFile load_input(const InputArgs& a, bool require_finite = true);
+// Every input of a verb with several (a.paths). With `same_columns` (several recordings of one
+// sensor) every file must select the same columns, by name and order (InvalidArgument otherwise).
+std::vector<io::SeriesFile> load_inputs(const InputArgs& a, bool same_columns);
+// The columns to work on: with `pooled`, the first file's (the others are its replicates);
+// otherwise every column of every file, named "<file stem>/<column>" when there are several files.
+std::vector<Series> input_columns(const std::vector<io::SeriesFile>& files,
+                                  const std::vector<std::string>& paths, bool pooled);
 
 struct OutputArgs {
   bool json = false;   // --json: JSON on stdout instead of the table

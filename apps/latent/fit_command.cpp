@@ -223,37 +223,8 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
   // Parse the model once up front so that a bad model text fails before any reading.
   if (a.model.empty() || a.model[0] != '@') (void)parse_model_text(a.model);
   if (!a.start.empty() && a.start[0] != '@') (void)parse_model_text(a.start);
-  std::vector<io::SeriesFile> files;
-  for (const auto& path : in.paths) {
-    InputArgs one = in;
-    one.path = path;
-    files.push_back(load_input(one));
-  }
-  // Pooled: the columns of the first file, matched by name in the others. Several files without
-  // --pool: every column of every file, named "<file stem>/<column>".
-  std::vector<Series> cols;
-  if (a.pool) {
-    for (std::size_t i = 1; i < files.size(); ++i) {
-      if (files[i].series.size() != files[0].series.size())
-        throw InvalidArgument(fmt::format("{}: {} column(s) selected, but {} has {}", in.paths[i],
-                                          files[i].series.size(), in.paths[0],
-                                          files[0].series.size()));
-      for (std::size_t c = 0; c < files[0].series.size(); ++c)
-        if (files[i].series[c].name != files[0].series[c].name)
-          throw InvalidArgument(fmt::format(
-              "{}: column {} is '{}', but '{}' in {}; expected the same columns in every "
-              "recording (select them with --columns)",
-              in.paths[i], c + 1, files[i].series[c].name, files[0].series[c].name, in.paths[0]));
-    }
-    cols = files[0].series;
-  } else {
-    for (std::size_t i = 0; i < files.size(); ++i)
-      for (auto s : files[i].series) {
-        if (files.size() > 1)
-          s.name = std::filesystem::path(in.paths[i]).stem().string() + "/" + s.name;
-        cols.push_back(std::move(s));
-      }
-  }
+  const auto files = load_inputs(in, a.pool);
+  const std::vector<Series> cols = input_columns(files, in.paths, a.pool);
   std::vector<ColumnFit> fits(cols.size());
   std::vector<std::exception_ptr> errors(cols.size());
   std::mutex print_mutex;

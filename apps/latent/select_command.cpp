@@ -26,12 +26,45 @@ struct SelectArgs {
   std::string optimism = "asymptotic";
   int optimism_replicates = 100;
   std::string model_out;
+  bool pool = false;
 };
 
+// One column's selection, single-recording (WVIC) or across recordings (CV-WVIC).
 struct ColumnSelection {
-  gmwm::Selection s;
+  std::vector<gmwm::Candidate> candidates;
+  std::size_t selected = 0;
+  Status status = Status::ok;
+  std::string message;
+  gmwm::SelectTimings timings;
+  bool pooled = false;
+  int splits = 0, estimation = 0;
   ColumnFit fit;  // the selected model's fit, as `fit` reports it
 };
+
+ColumnSelection from_selection(const Series& col, gmwm::Selection s) {
+  ColumnSelection c;
+  c.candidates = std::move(s.candidates);
+  c.selected = s.selected;
+  c.status = s.status;
+  c.message = s.message;
+  c.timings = s.timings;
+  c.fit = from_gmwm(col, s.fit);
+  return c;
+}
+
+ColumnSelection from_pooled_selection(const Series& col, gmwm::PooledSelection s) {
+  ColumnSelection c;
+  c.candidates = std::move(s.candidates);
+  c.selected = s.selected;
+  c.status = s.status;
+  c.message = s.message;
+  c.timings = s.timings;
+  c.pooled = true;
+  c.splits = s.splits;
+  c.estimation = s.estimation;
+  c.fit = from_gmwm(col, s.fit.fit);
+  return c;
+}
 
 gmwm::SelectOptions select_options(const SelectArgs& a) {
   gmwm::SelectOptions o;
@@ -71,7 +104,7 @@ nlohmann::json candidate_json(const gmwm::Candidate& c, bool selected) {
 }
 
 nlohmann::json column_json(const Series& col, const ColumnSelection& cs) {
-  const auto& s = cs.s;
+  const auto& s = cs;
   nlohmann::json j;
   j["column"] = col.name;
   j["unit"] = col.unit;
@@ -83,6 +116,9 @@ nlohmann::json column_json(const Series& col, const ColumnSelection& cs) {
   for (std::size_t i = 0; i < s.candidates.size(); ++i)
     j["candidates"].push_back(candidate_json(s.candidates[i], i == s.selected));
   j["fit"] = cs.fit.json;
+  j["criterion_kind"] = cs.pooled ? "cv-wvic" : "wvic";
+  if (cs.pooled)
+    j["cross_validation"] = {{"splits", cs.splits}, {"estimation_replicates", cs.estimation}};
   j["timings_s"] = {{"wavelet_variance", s.timings.wavelet_variance},
                     {"maximal", s.timings.maximal},
                     {"candidates", s.timings.candidates},
@@ -97,7 +133,7 @@ std::string selections_csv(const std::vector<Series>& cols,
       "column,rank,model,parameters,objective,optimism,criterion,j_statistic,j_dof,j_p_value,"
       "status,degenerate,equivalent,selected\n";
   for (std::size_t c = 0; c < cols.size(); ++c) {
-    const auto& s = sel[c].s;
+    const auto& s = sel[c];
     for (std::size_t i = 0; i < s.candidates.size(); ++i) {
       const auto& k = s.candidates[i];
       out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", cols[c].name, k.rank,
@@ -111,16 +147,21 @@ std::string selections_csv(const std::vector<Series>& cols,
   return out;
 }
 
-void print_selection(const Series& col, const ColumnSelection& cs, const SelectArgs& a) {
-  const auto& s = cs.s;
-  fmt::print("column '{}': {} candidates, sub-models of {}; criterion {}, optimism {}\n", col.name,
-             s.candidates.size(), a.model, a.criterion, a.optimism);
-  TextTable t({"rank", "model", "p", "objective", "optimism", "WVIC", "J", "dof", "p-value",
-               "status", "equivalent"});
+void print_selection(const Series& col, const ColumnSelection& s, const SelectArgs& a) {
+  if (s.pooled)
+    fmt::print(
+        "column '{}': {} candidates, sub-models of {}; CV-WVIC over {} splits of the "
+        "recordings ({} for estimation each)\n",
+        col.name, s.candidates.size(), a.model, s.splits, s.estimation);
+  else
+    fmt::print("column '{}': {} candidates, sub-models of {}; criterion {}, optimism {}\n",
+               col.name, s.candidates.size(), a.model, a.criterion, a.optimism);
+  TextTable t({"rank", "model", "p", "objective", "optimism", s.pooled ? "CV-WVIC" : "WVIC", "J",
+               "dof", "p-value", "status", "equivalent"});
   for (std::size_t i = 0; i < s.candidates.size(); ++i) {
     const auto& k = s.candidates[i];
     t.add_row({std::to_string(k.rank), k.text, std::to_string(k.parameters), num(k.objective, 5),
-               num(k.optimism, 4), num(k.criterion, 5),
+               s.pooled ? "-" : num(k.optimism, 4), num(k.criterion, 5),
                k.j_test.computed ? num(k.j_test.statistic, 4) : "-",
                k.j_test.computed ? std::to_string(k.j_test.dof) : "-",
                k.j_test.computed ? num(k.j_test.p_value, 3) : "-", status_cell(k),
@@ -132,33 +173,47 @@ void print_selection(const Series& col, const ColumnSelection& cs, const SelectA
   fmt::print("  selected: {} ({} other candidate{} equivalent){}\n\n",
              s.candidates[s.selected].text, n_eq - 1, n_eq == 2 ? "" : "s",
              s.message.empty() ? "" : "; " + s.message);
-  print_fit(cs.fit, a.g.confidence);
+  print_fit(s.fit, a.g.confidence);
 }
 
 void run(const InputArgs& in, const SelectArgs& a, const OutputArgs& out) {
   const gmwm::SelectOptions opt = select_options(a);  // --levels (exit 1)
-  std::vector<std::string> inputs = {in.path};
+  if (a.pool && in.paths.size() < 2)
+    throw UsageError("--pool: one input file; expected two or more recordings of the sensor");
+  std::vector<std::string> inputs = in.paths;
   for (const auto& file : model_arg_files(a.model)) inputs.push_back(file);
   if (!begin_run(out, {{"--model-out", a.model_out}}, inputs)) return;
   if (a.model.empty() || a.model[0] != '@') {
     const auto maximal = parse_model_text(a.model);
     (void)gmwm::sub_models(maximal);  // a single component or too many candidates: exit 2 now
   }
-  const io::SeriesFile f = load_input(in);
-  const auto& cols = f.series;
+  const auto files = load_inputs(in, a.pool);
+  std::vector<Series> cols = input_columns(files, in.paths, a.pool);
   std::vector<ColumnSelection> sel(cols.size());
   // Columns one after the other; the candidates of each run in parallel.
   for (std::size_t c = 0; c < cols.size(); ++c) {
     const process::Model maximal = parse_model_arg(a.model, cols[c].name);
-    sel[c].s = gmwm::select(cols[c].view(), maximal, opt);
-    sel[c].fit = from_gmwm(cols[c], sel[c].s.fit);
-    fmt::print(stderr, "latent: selected {} for '{}' ({} samples) among {} candidates in {} s\n",
-               sel[c].s.candidates[sel[c].s.selected].text, cols[c].name, cols[c].size(),
-               sel[c].s.candidates.size(), num(sel[c].s.timings.total, 3));
+    if (a.pool) {
+      std::vector<SeriesView> views;
+      for (const auto& f : files) views.push_back(f.series[c].view());
+      try {
+        sel[c] = from_pooled_selection(cols[c], gmwm::select_pooled(views, maximal, opt));
+      } catch (const InvalidArgument& e) {
+        throw InvalidArgument("column '" + cols[c].name + "': " + e.what());
+      }
+    } else {
+      sel[c] = from_selection(cols[c], gmwm::select(cols[c].view(), maximal, opt));
+    }
+    fmt::print(stderr, "latent: selected {} for '{}' ({} samples{}) among {} candidates in {} s\n",
+               sel[c].candidates[sel[c].selected].text, cols[c].name, cols[c].size(),
+               a.pool ? fmt::format(" in the first of {} recordings", files.size()) : "",
+               sel[c].candidates.size(), num(sel[c].timings.total, 3));
   }
 
   nlohmann::json j;
   j["file"] = in.path;
+  if (in.paths.size() > 1) j["files"] = in.paths;
+  j["pooled"] = a.pool;
   j["command"] = "select";
   j["model"] = a.model;
   j["criterion"] = a.criterion;
@@ -172,7 +227,7 @@ void run(const InputArgs& in, const SelectArgs& a, const OutputArgs& out) {
   for (std::size_t c = 0; c < cols.size() && failure.empty(); ++c) {
     if (sel[c].fit.failed())
       failure = "column '" + cols[c].name + "': selected " +
-                sel[c].s.candidates[sel[c].s.selected].text + ": " + sel[c].fit.status_text();
+                sel[c].candidates[sel[c].selected].text + ": " + sel[c].fit.status_text();
   }
   if (failure.empty() && !a.model_out.empty()) {
     std::string text = "# selected by latent select --model \"" + a.model + "\" --criterion " +
@@ -202,7 +257,7 @@ void register_select_command(CLI::App& app) {
   auto in = std::make_shared<InputArgs>();
   auto a = std::make_shared<SelectArgs>();
   auto out = std::make_shared<OutputArgs>();
-  add_input_args(*cmd, *in);
+  add_input_args(*cmd, *in, /*several=*/true);
   cmd->add_option("--model", a->model,
                   "Maximal model, e.g. \"QN+WN+RW+DR+3*GM\" (k*GM: 0..k GMs), or @FILE; at most " +
                       std::to_string(latent::gmwm::kMaxCandidates) + " candidates")
@@ -226,6 +281,12 @@ void register_select_command(CLI::App& app) {
                   "Write the selected fitted model per column (accepted by fit/simulate --model "
                   "@FILE and kf)")
       ->check(file_name());
+  cmd->add_flag("--pool", a->pool,
+                "Several recordings of one sensor: rank by cross-validation over splits of the "
+                "recordings (CV-WVIC) and fit the selected model to all of them (MGMWM)");
   add_output_args(*cmd, *out, "the rankings and the selected fits");
-  cmd->callback([in, a, out] { run(*in, *a, *out); });
+  cmd->callback([in, a, out] {
+    complete_inputs(*in);
+    run(*in, *a, *out);
+  });
 }

@@ -15,6 +15,7 @@
 #include "latent/core/random.hpp"
 #include "latent/gmwm/objective.hpp"
 #include "optimiser.hpp"
+#include "pooled_internal.hpp"
 
 namespace latent::gmwm {
 namespace {
@@ -30,6 +31,12 @@ constexpr std::uint64_t kStreamStationarity = 22;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+std::string replicate_name(std::size_t i) { return "replicate " + std::to_string(i + 1); }
+
+}  // namespace
+
+namespace detail {
+
 Eigen::MatrixXd block_diagonal(const std::vector<Eigen::MatrixXd>& blocks) {
   Eigen::Index n = 0;
   for (const auto& b : blocks) n += b.rows();
@@ -41,15 +48,6 @@ Eigen::MatrixXd block_diagonal(const std::vector<Eigen::MatrixXd>& blocks) {
   }
   return M;
 }
-
-// The replicates' fitted levels stacked into one criterion: ν(θ; τ) depends on τ only, so the
-// pooled objective is the single-series one over the concatenated scales with block-diagonal Ω.
-struct Stack {
-  std::vector<double> taus;
-  Eigen::VectorXd nu_hat;
-  Eigen::MatrixXd omega, R;
-  std::vector<Eigen::Index> offset, length;  // replicate i's segment
-};
 
 Stack stack(const std::vector<const variance::WaveletVariance*>& wvs,
             const std::vector<Eigen::VectorXd>& nus, const std::vector<Eigen::MatrixXd>& omegas,
@@ -68,22 +66,16 @@ Stack stack(const std::vector<const variance::WaveletVariance*>& wvs,
     for (Eigen::Index l = 0; l < s.length[i]; ++l) s.taus.push_back(wvs[i]->scales(first - 1 + l));
   }
   s.omega = block_diagonal(omegas);
-  s.R = detail::residual_matrix(s.omega);
+  s.R = residual_matrix(s.omega);
   return s;
 }
 
-// Minimises the stacked criterion from each start; the best by objective (NaN-safe).
-struct Best {
-  process::Model model;
-  detail::OptimiseResult res;
-  double objective = std::numeric_limits<double>::infinity();
-};
 Best optimise_from(const std::vector<process::Model>& starts, const Stack& s, int max_iterations,
-                   const std::vector<Eigen::Index>& held = {}) {
+                   const std::vector<Eigen::Index>& held) {
   Best b;
   for (const auto& start : starts) {
     process::Model m(start);
-    const auto res = detail::optimise(m, s.taus, s.nu_hat, s.R, max_iterations, held);
+    const auto res = optimise(m, s.taus, s.nu_hat, s.R, max_iterations, held);
     const double f = weighted_objective(s.nu_hat, m.wavelet_variance(s.taus), s.omega);
     if (res.usable && f < b.objective) {
       b.objective = f;
@@ -94,25 +86,11 @@ Best optimise_from(const std::vector<process::Model>& starts, const Stack& s, in
   return b;
 }
 
-std::string replicate_name(std::size_t i) { return "replicate " + std::to_string(i + 1); }
-
-}  // namespace
-
-PooledFit fit_pooled(std::span<const SeriesView> reps, const process::Model& model,
-                     const PooledOptions& opt) {
-  const auto t_start = Clock::now();
+PooledData prepare_pooled(std::span<const SeriesView> reps, const Options& opt) {
   const std::size_t S = reps.size();
   if (S < 2)
     throw InvalidArgument("gmwm::fit_pooled: " + std::to_string(S) +
                           " replicate(s); expected at least two recordings of the sensor");
-  if (opt.fit.weights == Weights::user || opt.fit.weights == Weights::bootstrap)
-    throw InvalidArgument(
-        "gmwm::fit_pooled: options.fit.weights = " + std::string(to_string(opt.fit.weights)) +
-        "; expected diagonal, optimal, diagonal_eta3, diagonal_ci_width or "
-        "identity (each replicate gets its own Ω)");
-  if (opt.stationarity_test && opt.stationarity_replicates < 10)
-    throw InvalidArgument("gmwm::fit_pooled: options.stationarity_replicates = " +
-                          std::to_string(opt.stationarity_replicates) + "; expected at least 10");
   for (std::size_t i = 1; i < S; ++i) {
     if (!(std::abs(reps[i].rate_hz - reps[0].rate_hz) <= 1e-9 * reps[0].rate_hz))
       throw InvalidArgument("gmwm::fit_pooled: " + replicate_name(i) + " is sampled at " +
@@ -124,30 +102,67 @@ PooledFit fit_pooled(std::span<const SeriesView> reps, const process::Model& mod
                             std::string(reps[i].unit) + "' and replicate 1 in '" +
                             std::string(reps[0].unit) + "'; expected one unit for all replicates");
   }
-  PooledFit out;
-
-  // Each replicate's WV, and its fit alone (the starts of the pooled optimisation, as in MGMWM).
-  auto t0 = Clock::now();
-  std::vector<detail::PreparedSeries> prep(S);
+  PooledData d;
+  const auto t0 = Clock::now();
+  d.prep.resize(S);
   for (std::size_t i = 0; i < S; ++i) {
     try {
-      prep[i] = detail::prepare_series(reps[i], opt.fit);
+      d.prep[i] = prepare_series(reps[i], opt);
     } catch (const InvalidArgument& e) {
       throw InvalidArgument(replicate_name(i) + ": " + e.what());
     }
   }
-  out.timings.wavelet_variance = seconds_since(t0);
-  const int first = opt.fit.first_level;
-  std::vector<int> last(S);
+  d.wv_seconds = seconds_since(t0);
+  d.first = opt.first_level;
+  d.last.resize(S);
   for (std::size_t i = 0; i < S; ++i) {
-    const int J = prep[i].wv.levels();
-    last[i] = opt.fit.last_level == 0 ? J : std::min(opt.fit.last_level, J);
-    if (first > last[i])
+    const int J = d.prep[i].wv.levels();
+    d.last[i] = opt.last_level == 0 ? J : std::min(opt.last_level, J);
+    if (d.first > d.last[i])
       throw InvalidArgument(replicate_name(i) + ": its " + std::to_string(J) +
                             " WV levels end before the first fitted level " +
-                            std::to_string(first) + "; expected a longer recording");
+                            std::to_string(d.first) + "; expected a longer recording");
+    d.wvs.push_back(&d.prep[i].wv);
+    d.nus.push_back(d.prep[i].wv.variance.segment(d.first - 1, d.last[i] - d.first + 1));
   }
-  t0 = Clock::now();
+  return d;
+}
+
+}  // namespace detail
+
+PooledFit fit_pooled(std::span<const SeriesView> reps, const process::Model& model,
+                     const PooledOptions& opt) {
+  if (opt.fit.weights == Weights::user || opt.fit.weights == Weights::bootstrap)
+    throw InvalidArgument(
+        "gmwm::fit_pooled: options.fit.weights = " + std::string(to_string(opt.fit.weights)) +
+        "; expected diagonal, optimal, diagonal_eta3, diagonal_ci_width or "
+        "identity (each replicate gets its own Ω)");
+  if (opt.stationarity_test && opt.stationarity_replicates < 10)
+    throw InvalidArgument("gmwm::fit_pooled: options.stationarity_replicates = " +
+                          std::to_string(opt.stationarity_replicates) + "; expected at least 10");
+  const auto t_start = Clock::now();
+  const detail::PooledData d = detail::prepare_pooled(reps, opt.fit);
+  PooledFit out = detail::fit_pooled_prepared(d, model, opt, nullptr);
+  out.timings.total = seconds_since(t_start);
+  out.fit.timings.total = out.timings.total;
+  return out;
+}
+
+namespace detail {
+
+PooledFit fit_pooled_prepared(const PooledData& d, const process::Model& model,
+                              const PooledOptions& opt,
+                              const std::vector<Eigen::MatrixXd>* fixed_omegas) {
+  const auto t_start = Clock::now();
+  const std::size_t S = d.prep.size();
+  const auto& prep = d.prep;
+  const int first = d.first;
+  const auto& last = d.last;
+  const auto& wvs = d.wvs;
+  const auto& nus = d.nus;
+  PooledFit out;
+  out.timings.wavelet_variance = d.wv_seconds;
+  auto t0 = Clock::now();
   Options single = opt.fit;
   single.ci = Intervals::none;
   single.progress = nullptr;
@@ -180,15 +195,13 @@ PooledFit fit_pooled(std::span<const SeriesView> reps, const process::Model& mod
   }
   out.timings.replicate_fits = seconds_since(t0);
 
-  // First step: each replicate's own one-step weights.
+  // First step: each replicate's own one-step weights (or the Ω_i given, e.g. by select()).
   t0 = Clock::now();
-  std::vector<const variance::WaveletVariance*> wvs(S);
-  std::vector<Eigen::VectorXd> nus(S);
   std::vector<Eigen::MatrixXd> omegas(S);
   for (std::size_t i = 0; i < S; ++i) {
-    wvs[i] = &prep[i].wv;
-    nus[i] = prep[i].wv.variance.segment(first - 1, last[i] - first + 1);
-    if (opt.fit.weights == Weights::identity)
+    if (fixed_omegas)
+      omegas[i] = (*fixed_omegas)[i];
+    else if (opt.fit.weights == Weights::identity)
       omegas[i] = Eigen::MatrixXd::Identity(nus[i].size(), nus[i].size());
     else if (opt.fit.weights == Weights::diagonal_ci_width)
       omegas[i] = ci_width_weights(prep[i].wv, first, last[i]);
@@ -211,7 +224,8 @@ PooledFit fit_pooled(std::span<const SeriesView> reps, const process::Model& mod
     return v;
   };
   // Second step (MATHS 4.2), as fit() does: Ω_i from V_i at the first-step pooled fit.
-  const bool two_step = opt.fit.weights == Weights::diagonal || opt.fit.weights == Weights::optimal;
+  const bool two_step = !fixed_omegas && (opt.fit.weights == Weights::diagonal ||
+                                          opt.fit.weights == Weights::optimal);
   if (two_step && f.status == Status::ok) {
     const auto V1 = V_of(best.model);
     bool ok = true;
@@ -372,7 +386,7 @@ PooledFit fit_pooled(std::span<const SeriesView> reps, const process::Model& mod
       std::vector<Eigen::VectorXd> nb(S);
       bool ok = true;
       for (std::size_t i = 0; i < S && ok; ++i) {
-        std::vector<double> x(reps[i].samples.size());
+        std::vector<double> x(static_cast<std::size_t>(prep[i].wv.n));
         const std::uint64_t seed =
             Rng::derive(opt.fit.seed, kStreamStationarity, static_cast<std::uint64_t>(b) * S + i)();
         truth.simulate(seed, x);
@@ -407,7 +421,10 @@ PooledFit fit_pooled(std::span<const SeriesView> reps, const process::Model& mod
   out.timings.stationarity = seconds_since(t0);
   out.timings.total = seconds_since(t_start);
   f.timings.total = out.timings.total;
+  out.omegas = omegas;
   return out;
 }
+
+}  // namespace detail
 
 }  // namespace latent::gmwm

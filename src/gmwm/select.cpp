@@ -18,6 +18,7 @@
 #include "latent/core/message.hpp"
 #include "optimiser.hpp"
 #include "optimism.hpp"
+#include "select_internal.hpp"
 
 namespace latent::gmwm {
 namespace {
@@ -134,6 +135,60 @@ std::vector<process::Model> sub_models(const process::Model& maximal) {
   }
 }
 
+namespace detail {
+
+std::vector<std::size_t> rank_candidates(std::vector<Candidate>& c) {
+  std::vector<std::size_t> order(c.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<std::string> keys(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) keys[i] = structure_key(c[i].model);
+  // By criterion (a non-finite one last), ties by structure.
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const double ca = c[a].criterion, cb = c[b].criterion;
+    const bool fa = std::isfinite(ca), fb = std::isfinite(cb);
+    if (fa != fb) return fa;
+    if (fa && ca != cb) return ca < cb;
+    return keys[a] < keys[b];
+  });
+  std::vector<Candidate> ranked;
+  ranked.reserve(c.size());
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    ranked.push_back(std::move(c[order[r]]));
+    ranked.back().rank = static_cast<int>(r + 1);
+  }
+  c = std::move(ranked);
+  return order;
+}
+
+std::size_t choose_candidate(const std::vector<Candidate>& ranked, const SelectOptions& opt,
+                             std::string& message) {
+  std::size_t sel = ranked.size();
+  for (std::size_t i = 0; i < ranked.size() && sel == ranked.size(); ++i)
+    if (ranked[i].eligible) sel = i;
+  if (sel == ranked.size()) {
+    sel = 0;
+    message = "no candidate fitted without a degeneracy or a failure; the smallest criterion (" +
+              ranked[0].text + ") is reported";
+  }
+  if (opt.criterion == Criterion::smallest_adequate) {
+    std::size_t best = ranked.size();
+    for (std::size_t i = 0; i < ranked.size(); ++i) {
+      const auto& c = ranked[i];
+      if (!c.eligible || !c.j_test.computed || !(c.j_test.p_value > opt.fit.alpha)) continue;
+      if (best == ranked.size() || c.parameters < ranked[best].parameters) best = i;
+    }
+    if (best != ranked.size()) {
+      sel = best;
+    } else {
+      message = "no candidate passes the J-test at α = " + format_number(opt.fit.alpha) +
+                "; selected by the criterion instead";
+    }
+  }
+  return sel;
+}
+
+}  // namespace detail
+
 Selection select(const SeriesView& x, const process::Model& maximal, const SelectOptions& opt) {
   const auto t_start = Clock::now();
   validate(opt);
@@ -238,48 +293,17 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
 
-  // Rank by WVIC (a non-finite criterion last), ties by structure.
-  std::vector<std::size_t> order(scored.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::vector<std::string> keys(scored.size());
-  for (std::size_t i = 0; i < scored.size(); ++i) keys[i] = structure_key(scored[i].c.model);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    const double ca = scored[a].c.criterion, cb = scored[b].c.criterion;
-    const bool fa = std::isfinite(ca), fb = std::isfinite(cb);
-    if (fa != fb) return fa;
-    if (fa && ca != cb) return ca < cb;
-    return keys[a] < keys[b];
-  });
-  std::vector<Scored> ranked;
-  ranked.reserve(order.size());
+  std::vector<Candidate> cands;
+  for (auto& sc : scored) cands.push_back(std::move(sc.c));
+  const auto order = detail::rank_candidates(cands);
+  std::vector<Scored> ranked(order.size());
   for (std::size_t r = 0; r < order.size(); ++r) {
-    ranked.push_back(std::move(scored[order[r]]));
-    ranked.back().c.rank = static_cast<int>(r + 1);
+    ranked[r] = std::move(scored[order[r]]);
+    ranked[r].c = std::move(cands[r]);
   }
-
-  // The selected candidate.
-  std::size_t sel = ranked.size();
-  for (std::size_t i = 0; i < ranked.size() && sel == ranked.size(); ++i)
-    if (ranked[i].c.eligible) sel = i;
-  if (sel == ranked.size()) {
-    sel = 0;
-    out.message = "no candidate fitted without a degeneracy or a failure; the smallest WVIC (" +
-                  ranked[0].c.text + ") is reported";
-  }
-  if (opt.criterion == Criterion::smallest_adequate) {
-    std::size_t best = ranked.size();
-    for (std::size_t i = 0; i < ranked.size(); ++i) {
-      const auto& c = ranked[i].c;
-      if (!c.eligible || !c.j_test.computed || !(c.j_test.p_value > opt.fit.alpha)) continue;
-      if (best == ranked.size() || c.parameters < ranked[best].c.parameters) best = i;
-    }
-    if (best != ranked.size()) {
-      sel = best;
-    } else {
-      out.message = "no candidate passes the J-test at α = " + format_number(opt.fit.alpha) +
-                    "; selected by WVIC instead";
-    }
-  }
+  std::vector<Candidate> view;
+  for (const auto& r : ranked) view.push_back(r.c);
+  const std::size_t sel = detail::choose_candidate(view, opt, out.message);
 
   // Equivalence to the selected candidate: resample ν̂ ~ N(ν̂, V), each candidate's objective
   // linearised at its estimate; a candidate is equivalent when the lower α/2 quantile of its

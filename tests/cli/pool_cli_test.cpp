@@ -106,5 +106,28 @@ TEST_F(PoolCli, BootstrapIntervalsResampleTheRecordings) {
   }
 }
 
+TEST_F(PoolCli, SelectAcrossRecordingsCrossValidates) {
+  const auto r =
+      run_cli("select " + q("r1.csv") + " " + q("r2.csv") + " " + q("r3.csv") +
+                  " --rate 100 --model WN+RW+2*GM --pool --json --model-out " + q("best.txt"),
+              dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["pooled"].get<bool>());
+  const auto& c = j["columns"][0];
+  EXPECT_EQ(c["criterion_kind"], "cv-wvic");
+  EXPECT_EQ(c["cross_validation"]["splits"], 3);  // C(3, 2)
+  EXPECT_EQ(c["candidates"].size(), 11u);
+  const std::string sel = c["selected"];
+  EXPECT_NE(sel.find("WN"), std::string::npos) << sel;
+  EXPECT_NE(sel.find("GM"), std::string::npos) << sel;
+  // The selected model, pooled, as `fit --pool` would report it.
+  const auto f = run_cli("fit " + q("r1.csv") + " " + q("r2.csv") + " " + q("r3.csv") +
+                             " --rate 100 --model @" + q("best.txt") + " --pool --json",
+                         dir.path());
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_EQ(nlohmann::json::parse(f.out)["columns"][0]["model"], c["fit"]["model"]);
+}
+
 }  // namespace
 }  // namespace latent::testing

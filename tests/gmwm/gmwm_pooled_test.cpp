@@ -11,6 +11,7 @@
 #include "latent/core/error.hpp"
 #include "latent/gmwm/fit.hpp"
 #include "latent/gmwm/pooled.hpp"
+#include "latent/gmwm/select.hpp"
 
 namespace latent::gmwm {
 namespace {
@@ -163,6 +164,56 @@ TEST(GmwmPooled, ResamplingReplicatesGivesIntervalsAroundTheEstimate) {
   const PooledFit b = fit_pooled(r.views, process::Model::parse("WN+AR1+RW"), po);
   for (std::size_t i = 0; i < a.fit.parameters.size(); ++i)
     EXPECT_EQ(a.fit.parameters[i].ci_low, b.fit.parameters[i].ci_low);
+}
+
+}  // namespace
+}  // namespace latent::gmwm
+
+namespace latent::gmwm {
+namespace {
+
+TEST(GmwmPooledSelect, CrossValidatesOverReplicateSplits) {
+  const std::vector<std::size_t> n = {20000, 30000, 20000, 40000, 30000, 20000};
+  Replicates r(std::vector<std::string>(6, kTruth), n, 70);
+  SelectOptions o;
+  o.fit.ci = Intervals::none;
+  const PooledSelection s = select_pooled(r.views, process::Model::parse("WN+2*AR1+RW"), o);
+  EXPECT_EQ(s.splits, 20);  // C(6, 3)
+  EXPECT_EQ(s.estimation, 3);
+  ASSERT_EQ(s.candidates.size(), 11u);
+  const auto& sel = s.candidates[s.selected];
+  EXPECT_TRUE(sel.eligible);
+  EXPECT_TRUE(sel.equivalent);
+  // No true component missing: a slow part (RW or a second, slow AR1), the AR1 and the WN.
+  const auto key = structure_key(sel.model);
+  EXPECT_THAT(key, HasSubstr("WN"));
+  EXPECT_THAT(key, HasSubstr("AR1"));
+  EXPECT_TRUE(key.find("RW") != std::string::npos || key.find("AR1+AR1") != std::string::npos)
+      << key;
+  for (std::size_t i = 0; i < s.candidates.size(); ++i) {
+    const auto& c = s.candidates[i];
+    if (i > 0) {
+      EXPECT_LE(s.candidates[i - 1].criterion, c.criterion);
+    }
+    const auto k = structure_key(c.model);
+    if (k == "AR1+WN" || k == "RW+WN" || k == "AR1+RW" || k == "WN") {
+      EXPECT_FALSE(c.equivalent) << c.text;
+    }
+  }
+  EXPECT_EQ(s.fit.replicates.size(), 6u);
+  EXPECT_EQ(s.fit.fit.status, Status::ok) << s.fit.fit.message;
+}
+
+TEST(GmwmPooledSelect, TwoReplicatesGiveTwoSplits) {
+  Replicates r({kTruth, kTruth}, {20000, 20000}, 80);
+  SelectOptions o;
+  o.fit.ci = Intervals::none;
+  const PooledSelection s = select_pooled(r.views, process::Model::parse("WN+AR1+RW"), o);
+  EXPECT_EQ(s.splits, 2);
+  EXPECT_EQ(s.estimation, 1);
+  EXPECT_THROW((void)select_pooled(std::span<const SeriesView>(r.views.data(), 1),
+                                   process::Model::parse("WN+RW"), o),
+               InvalidArgument);
 }
 
 }  // namespace

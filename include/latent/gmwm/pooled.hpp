@@ -58,7 +58,8 @@ struct PooledFit {
   std::vector<Fit> replicates;  // each replicate fitted alone (no intervals): θ̂_i, objectives
   std::vector<double> replicate_objectives;  // replicate i's term of Q at the pooled θ̂
   StationarityTest stationarity;
-  int bootstrap_replicates = 0;  // usable replicate resamples behind bootstrap intervals
+  std::vector<Eigen::MatrixXd> omegas;  // each replicate's Ω (its fitted levels)
+  int bootstrap_replicates = 0;         // usable replicate resamples behind bootstrap intervals
   PooledTimings timings;
 };
 

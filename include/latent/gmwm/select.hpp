@@ -13,6 +13,7 @@
 //   does
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "latent/core/series.hpp"
 #include "latent/core/status.hpp"
 #include "latent/gmwm/fit.hpp"
+#include "latent/gmwm/pooled.hpp"
 #include "latent/process/model.hpp"
 
 namespace latent::gmwm {
@@ -108,5 +110,35 @@ struct Selection {
 // depend on the thread count).
 Selection select(const SeriesView& x, const process::Model& maximal,
                  const SelectOptions& options = {});
+
+// Selection across several recordings of one sensor by cross-validation over replicate splits
+// (CV-WVIC, METHODS §1.4): every candidate is fitted to all replicates (pooled, with the Ω_i of the
+// maximal model's pooled fit); for each split of the replicates into ⌈S/2⌉ for estimation and the
+// rest for validation (all of them, or kMaxSplits drawn at random when there are more) it is
+// refitted on the estimation replicates, from the pooled estimate, and its pooled objective on
+// the validation replicates is the split's out-of-sample error. CV-WVIC = the mean over splits.
+// A candidate is equivalent to the selected one when the lower alpha/2 quantile of the mean
+// difference of their out-of-sample errors, bootstrapped over splits (equivalence_draws
+// resamples), is ≤ 0.
+inline constexpr std::size_t kMaxSplits = 200;
+
+struct PooledSelection {
+  Status status = Status::ok;
+  std::string message;
+  // criterion = CV-WVIC; objective = the pooled objective on all replicates; optimism = NaN;
+  // j_test over all replicates' levels.
+  std::vector<Candidate> candidates;
+  std::size_t selected = 0;
+  PooledFit fit;       // the selected model, pooled with options.fit (as fit_pooled() fits it)
+  int splits = 0;      // estimation/validation splits used
+  int estimation = 0;  // replicates per estimation set (⌈S/2⌉)
+  SelectOptions settings;
+  SelectTimings timings;
+};
+
+// Throws InvalidArgument for fewer than two replicates and what select() and fit_pooled() refuse.
+// options.optimism is not used (the cross-validation is the out-of-sample estimate).
+PooledSelection select_pooled(std::span<const SeriesView> replicates, const process::Model& maximal,
+                              const SelectOptions& options = {});
 
 }  // namespace latent::gmwm
