@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "latent/gmwm/objective.hpp"
+#include "latent/process/registry.hpp"
 
 namespace latent::gmwm::detail {
 namespace {
@@ -71,6 +72,27 @@ WhiteNoiseEquivalent white_noise_equivalent(const process::Process& c, std::span
   out.max_deviation = ((g - out.variance * w).array().abs() / se.array()).maxCoeff();
   if (!std::isfinite(out.max_deviation))
     out.max_deviation = std::numeric_limits<double>::infinity();
+  return out;
+}
+
+RandomWalkEquivalent random_walk_equivalent(const process::Process& c, std::span<const double> taus,
+                                            const Eigen::VectorXd& se) {
+  RandomWalkEquivalent out;
+  const auto L = static_cast<Eigen::Index>(taus.size());
+  auto rw = process::make_process("RW");
+  rw->set_values(Eigen::VectorXd::Constant(1, 1.0));
+  Eigen::VectorXd g(L), w(L);
+  for (Eigen::Index j = 0; j < L; ++j) {
+    g(j) = c.wavelet_variance(taus[static_cast<std::size_t>(j)]);
+    w(j) = rw->wavelet_variance(taus[static_cast<std::size_t>(j)]);  // ν_RW(τ; γ² = 1)
+  }
+  const Eigen::ArrayXd iv = se.array().square().inverse();
+  const double den = (w.array().square() * iv).sum();
+  out.gamma2 = den > 0 ? (g.array() * w.array() * iv).sum() / den : 0.0;
+  out.max_deviation = ((g - out.gamma2 * w).array().abs() / se.array()).maxCoeff();
+  if (!std::isfinite(out.max_deviation))
+    out.max_deviation = std::numeric_limits<double>::infinity();
+  out.visible = out.gamma2 * w(L - 1) > se(L - 1);
   return out;
 }
 

@@ -60,6 +60,20 @@ constexpr double kWhiteNoiseDeviation = 1.0;
 WhiteNoiseEquivalent white_noise_equivalent(const process::Process& c, std::span<const double> taus,
                                             const Eigen::VectorXd& se);
 
+// Random-walk equivalent of a GM or AR1 over the fitted levels, as white_noise_equivalent() for a
+// white noise: the RW γ² whose WV best matches the component's (weighted by 1/se_j²) and the
+// largest deviation in standard errors. A slow GM (correlation time beyond the longest fitted
+// scale) is a RW there: with a deviation ≤ kWhiteNoiseDeviation at every level and a WV above one
+// standard error at the last level, model selection treats a candidate holding it as degenerate
+// (the candidate with a RW in its place says the same with fewer parameters).
+struct RandomWalkEquivalent {
+  double gamma2 = 0.0;
+  double max_deviation = 0.0;
+  bool visible = false;  // γ²·ν_RW(τ_L; 1) > se_L
+};
+RandomWalkEquivalent random_walk_equivalent(const process::Process& c, std::span<const double> taus,
+                                            const Eigen::VectorXd& se);
+
 // Standard errors of ν̂ at the fitted levels first..last (χ² approximation, MATHS 2.3).
 Eigen::VectorXd wv_standard_errors(const variance::WaveletVariance& wv, int first, int last);
 

@@ -416,7 +416,7 @@ PooledFit fit_pooled_prepared(const PooledData& d, const process::Model& model,
     t.statistic = f.objective;
     t.replicates = usable;
     t.p_value = (1.0 + above) / (1.0 + usable);
-    t.rejected = t.p_value < opt.fit.alpha;
+    t.rejected = t.p_value <= opt.fit.alpha;  // B = 19: exactly 1/20 when no Q* reaches Q̂
   }
   out.timings.stationarity = seconds_since(t0);
   out.timings.total = seconds_since(t_start);

@@ -13,6 +13,7 @@
 #include <omp.h>
 
 #include "bootstrap.hpp"
+#include "degeneracy.hpp"
 #include "fit_internal.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/message.hpp"
@@ -62,6 +63,26 @@ CanonicalFit canonical_fit(const Fit& f) {
       (f.parameters[off + i].at_bound ? c.held : c.free).push_back(j);
   }
   return c;
+}
+
+// "GM[2] is a random walk over the fitted levels (...)" for the first GM/AR1 of m that
+// random_walk_equivalent() calls a RW, "" if none.
+std::string random_walk_like(const process::Model& m, std::span<const double> taus,
+                             const Eigen::VectorXd& se) {
+  int index = 0;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const std::string code(m[k].code());
+    if (code != "GM" && code != "AR1") continue;
+    ++index;
+    const auto eq = detail::random_walk_equivalent(m[k], taus, se);
+    if (eq.visible && eq.max_deviation <= detail::kWhiteNoiseDeviation)
+      return code + "[" + std::to_string(index) +
+             "] is a random walk over the fitted levels (its " + "WV within " +
+             detail::sci(eq.max_deviation) +
+             " standard errors of a RW's at every level): the candidate with a RW in its place "
+             "says the same";
+  }
+  return "";
 }
 
 struct Scored {
@@ -239,6 +260,12 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
   }
   const Eigen::MatrixXd R = detail::residual_matrix(out.omega);
 
+  // A GM/AR1 that a RW matches at every fitted level (degeneracy.hpp) makes its candidate the
+  // same as the one with a RW in its place, when the maximal model has a RW.
+  const Eigen::VectorXd se = detail::wv_standard_errors(prep.wv, first, last);
+  bool rw_in_maximal = false;
+  for (std::size_t k = 0; k < maximal.size(); ++k) rw_in_maximal |= maximal[k].code() == "RW";
+
   Options cand_opt = opt.fit;
   cand_opt.weights = Weights::user;
   cand_opt.omega = out.omega;
@@ -264,6 +291,13 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
       c.message = f.message;
       c.degenerate = std::any_of(f.parameters.begin(), f.parameters.end(),
                                  [](const ParameterEstimate& p) { return p.at_bound; });
+      if (rw_in_maximal && !c.degenerate) {
+        const std::string slow = random_walk_like(f.model, taus, se);
+        if (!slow.empty()) {
+          c.degenerate = true;
+          c.message += (c.message.empty() ? "" : "; ") + slow;
+        }
+      }
       c.eligible = c.status == Status::ok && !c.degenerate;
       const CanonicalFit cf = canonical_fit(f);
       s.H = detail::hat_matrix(cf.model, taus, nu_hat, out.omega, cf.free).H;

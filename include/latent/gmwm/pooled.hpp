@@ -38,7 +38,7 @@ struct StationarityTest {
   double statistic = 0.0;  // Q̂, the pooled objective
   int replicates = 0;      // B (usable)
   double p_value = 1.0;
-  bool rejected = false;  // p < alpha: the replicates are not one process ("nearly stationary")
+  bool rejected = false;  // p ≤ alpha: the replicates are not one process ("nearly stationary")
 };
 
 struct PooledTimings {  // wall-clock seconds
