@@ -228,7 +228,11 @@ std::vector<Series> input_columns(const std::vector<io::SeriesFile>& files,
   std::vector<Series> cols;
   for (std::size_t i = 0; i < files.size(); ++i)
     for (auto s : files[i].series) {
-      if (files.size() > 1) s.name = std::filesystem::path(paths[i]).stem().string() + "/" + s.name;
+      if (files.size() > 1) {
+        std::filesystem::path p = std::filesystem::path(paths[i]).filename();
+        if (p.extension() == ".gz") p = p.stem();  // "imu1.csv.gz" → "imu1"
+        s.name = p.stem().string() + "/" + s.name;
+      }
       cols.push_back(std::move(s));
     }
   return cols;
