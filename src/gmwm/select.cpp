@@ -65,26 +65,6 @@ CanonicalFit canonical_fit(const Fit& f) {
   return c;
 }
 
-// "GM[2] is a random walk over the fitted levels (...)" for the first GM/AR1 of m that
-// random_walk_equivalent() calls a RW, "" if none.
-std::string random_walk_like(const process::Model& m, std::span<const double> taus,
-                             const Eigen::VectorXd& se) {
-  int index = 0;
-  for (std::size_t k = 0; k < m.size(); ++k) {
-    const std::string code(m[k].code());
-    if (code != "GM" && code != "AR1") continue;
-    ++index;
-    const auto eq = detail::random_walk_equivalent(m[k], taus, se);
-    if (eq.visible && eq.max_deviation <= detail::kWhiteNoiseDeviation)
-      return code + "[" + std::to_string(index) +
-             "] is a random walk over the fitted levels (its " + "WV within " +
-             detail::sci(eq.max_deviation) +
-             " standard errors of a RW's at every level): the candidate with a RW in its place "
-             "says the same";
-  }
-  return "";
-}
-
 struct Scored {
   Candidate c;
   Eigen::MatrixXd H;  // ∂ν(θ̂)/∂ν̂ over the fitted levels
@@ -157,6 +137,26 @@ std::vector<process::Model> sub_models(const process::Model& maximal) {
 }
 
 namespace detail {
+
+// "GM[2] is a random walk over the fitted levels (...)" for the first GM/AR1 of m that
+// random_walk_equivalent() calls a RW, "" if none.
+std::string random_walk_like(const process::Model& m, std::span<const double> taus,
+                             const Eigen::VectorXd& se) {
+  int index = 0;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const std::string code(m[k].code());
+    if (code != "GM" && code != "AR1") continue;
+    ++index;
+    const auto eq = random_walk_equivalent(m[k], taus, se);
+    if (eq.visible && eq.max_deviation <= kWhiteNoiseDeviation)
+      return code + "[" + std::to_string(index) +
+             "] is a random walk over the fitted levels (its " + "WV within " +
+             sci(eq.max_deviation) +
+             " standard errors of a RW's at every level): the candidate with a RW in its place "
+             "says the same";
+  }
+  return "";
+}
 
 std::vector<std::size_t> rank_candidates(std::vector<Candidate>& c) {
   std::vector<std::size_t> order(c.size());
@@ -292,7 +292,7 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
       c.degenerate = std::any_of(f.parameters.begin(), f.parameters.end(),
                                  [](const ParameterEstimate& p) { return p.at_bound; });
       if (rw_in_maximal && !c.degenerate) {
-        const std::string slow = random_walk_like(f.model, taus, se);
+        const std::string slow = detail::random_walk_like(f.model, taus, se);
         if (!slow.empty()) {
           c.degenerate = true;
           c.message += (c.message.empty() ? "" : "; ") + slow;

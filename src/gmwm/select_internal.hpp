@@ -1,11 +1,18 @@
 #pragma once
 // Ranking and choice shared by select() and select_pooled() (internal).
+#include <span>
 #include <string>
 #include <vector>
 
 #include "latent/gmwm/select.hpp"
 
 namespace latent::gmwm::detail {
+
+// "GM[2] is a random walk over the fitted levels (...)" for the first GM/AR1 of m that
+// random_walk_equivalent() (degeneracy.hpp) calls a RW over `taus` (standard errors se of ν̂
+// there), "" if none.
+std::string random_walk_like(const process::Model& m, std::span<const double> taus,
+                             const Eigen::VectorXd& se);
 
 // Sorts by criterion (non-finite last; ties by structure_key) and sets the ranks; returns the
 // permutation (ranked[r] was c[order[r]]).

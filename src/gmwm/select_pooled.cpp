@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bootstrap.hpp"
+#include "degeneracy.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/random.hpp"
 #include "latent/gmwm/objective.hpp"
@@ -96,6 +97,18 @@ PooledSelection select_pooled(std::span<const SeriesView> reps, const process::M
   out.splits = static_cast<int>(sets.size());
   out.estimation = static_cast<int>((S + 1) / 2);
 
+  // The random-walk-equivalence check of select(), on the longest recording's levels.
+  std::size_t longest = 0;
+  for (std::size_t i = 1; i < S; ++i)
+    if (d.prep[i].wv.n > d.prep[longest].wv.n) longest = i;
+  std::vector<double> taus_long;
+  for (int l = d.first; l <= d.last[longest]; ++l)
+    taus_long.push_back(d.wvs[longest]->scales(l - 1));
+  const Eigen::VectorXd se_long =
+      detail::wv_standard_errors(d.prep[longest].wv, d.first, d.last[longest]);
+  bool rw_in_maximal = false;
+  for (std::size_t k = 0; k < maximal.size(); ++k) rw_in_maximal |= maximal[k].code() == "RW";
+
   t0 = Clock::now();
   std::vector<Candidate> cands(models.size());
   std::vector<Eigen::VectorXd> oos(models.size());  // out-of-sample error per split
@@ -116,6 +129,13 @@ PooledSelection select_pooled(std::span<const SeriesView> reps, const process::M
       c.message = f.message;
       c.degenerate = std::any_of(f.parameters.begin(), f.parameters.end(),
                                  [](const ParameterEstimate& p) { return p.at_bound; });
+      if (rw_in_maximal && !c.degenerate) {
+        const std::string slow = detail::random_walk_like(f.model, taus_long, se_long);
+        if (!slow.empty()) {
+          c.degenerate = true;
+          c.message += (c.message.empty() ? "" : "; ") + slow + " (longest recording)";
+        }
+      }
       c.eligible = c.status == Status::ok && !c.degenerate;
       std::vector<Eigen::Index> held;
       for (std::size_t i = 0; i < f.parameters.size(); ++i)

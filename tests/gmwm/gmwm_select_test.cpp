@@ -12,6 +12,7 @@
 
 #include <Eigen/LU>
 
+#include "gmwm/degeneracy.hpp"
 #include "gmwm/optimism.hpp"
 #include "gmwm_test_util.hpp"
 #include "latent/core/error.hpp"
@@ -181,6 +182,21 @@ TEST(GmwmSelect, ADegenerateCandidateIsNotSelected) {
     if (c.text != "WN") {
       EXPECT_FALSE(c.eligible && c.criterion < s.candidates[s.selected].criterion) << c.text;
     }
+}
+
+TEST(GmwmSelect, ASlowGmIsARandomWalkOverTheScalesAGmWithItsKneeInsideIsNot) {
+  // select() marks a candidate degenerate when a RW matches one of its GMs within one standard
+  // error at every fitted level (random_walk_equivalent, degeneracy.hpp).
+  // βτ_max = 1e-3: a RW over the scales; β = 1e-3 puts the knee inside them.
+  std::vector<double> taus;
+  for (int j = 1; j <= 15; ++j) taus.push_back(std::ldexp(1.0, j));
+  const Eigen::VectorXd se = Eigen::VectorXd::Constant(15, 1e-3);
+  auto gm = process::Model::parse("GM(beta=3e-8,sigma2_gm=1e4)");
+  const auto slow = detail::random_walk_equivalent(gm[0], taus, se);
+  EXPECT_TRUE(slow.visible);
+  EXPECT_LE(slow.max_deviation, detail::kWhiteNoiseDeviation);
+  auto knee = process::Model::parse("GM(beta=1e-3,sigma2_gm=1)");
+  EXPECT_GT(detail::random_walk_equivalent(knee[0], taus, se).max_deviation, 10.0);
 }
 
 TEST(GmwmSelect, OrderOfTheMaximalModelDoesNotMatter) {
