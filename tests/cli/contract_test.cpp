@@ -90,6 +90,15 @@ class CliContract : public ::testing::Test {
     write_text(d / "t1.csv", t1);
     write_text(d / "t2.csv", t2);
     write_text(d / "y.csv", y);
+    // The same column in two units (replicates that cannot be pooled as they are).
+    std::string xd = "x[deg/s]\n", xr = "x[rad/s]\n";
+    for (int i = 0; i < 2000; ++i) {
+      const double v = std::cos(0.29 * i) + 0.02 * (i % 5);
+      xd += std::to_string(v) + "\n";
+      xr += std::to_string(v) + "\n";
+    }
+    write_text(d / "x_deg.csv", xd);
+    write_text(d / "x_rad.csv", xr);
     fs::create_directory(d / "adir");
     write_text(d / "k.yaml", "model: \"RW(gamma2=0.5)+WN(sigma2=2)\"\nrate: 1\n");
     write_text(d / "k_norate.yaml", "model: \"RW(gamma2=0.5)+WN(sigma2=2)\"\n");
@@ -343,6 +352,10 @@ TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
        "expected one rate"},
       {"11", "fit {w.csv} {y.csv} --rate 1 --model WN --pool -o {new.json}", 2,
        "expected the same columns"},
+      {"11", "fit {x_deg.csv} {x_rad.csv} --rate 1 --model WN --pool -o {new.json}", 2,
+       "expected one unit"},
+      {"11", "select {x_deg.csv} {x_rad.csv} --rate 1 --model WN+RW --pool -o {new.json}", 2,
+       "expected one unit"},
       {"11", "fit {w.csv} {y.csv} --rate 1 --model WN --pool -o {link.csv}", 2,
        "is the input file"},
       {"11", "fit {w.csv} {y.csv} --rate 1 --model WN+RW --kalibr {new.yaml}", 1,
