@@ -398,10 +398,39 @@ PooledFit fit_pooled_prepared(const PooledData& d, const process::Model& model,
         ok = nb[i].allFinite() && (nb[i].array() > 0).all();
       }
       if (!ok) continue;
-      const Stack sb = stack(wb, nb, omegas, first, last);
+      // The statistic as the data's was made: the same weights procedure (one-step Ω_i of this
+      // draw's WVs, then the second step at its first fit), so that Q* and Q̂ are alike. With the
+      // data's Ω_i fixed instead the test was conservative: 1 rejection in 200 sets under H0 at
+      // α = 0.05 (B = 19), since the data's two-step Ω adapts to the data and a fixed one does not.
+      std::vector<Eigen::MatrixXd> ob(S);
+      for (std::size_t i = 0; i < S; ++i) {
+        if (fixed_omegas)
+          ob[i] = (*fixed_omegas)[i];
+        else if (opt.fit.weights == Weights::identity)
+          ob[i] = Eigen::MatrixXd::Identity(nb[i].size(), nb[i].size());
+        else if (opt.fit.weights == Weights::diagonal_ci_width)
+          ob[i] = ci_width_weights(sim[i], first, last[i]);
+        else
+          ob[i] = diagonal_weights(sim[i], first, last[i]);
+      }
+      Stack sb = stack(wb, nb, ob, first, last);
       process::Model m(truth);
-      const auto res = detail::optimise(m, sb.taus, sb.nu_hat, sb.R, opt.fit.max_iterations, held);
+      auto res = detail::optimise(m, sb.taus, sb.nu_hat, sb.R, opt.fit.max_iterations, held);
       if (!res.usable) continue;
+      if (two_step) {
+        const auto V1 = V_of(m);
+        bool ok2 = true;
+        for (std::size_t i = 0; i < S; ++i) {
+          const auto iw = opt.fit.weights == Weights::diagonal ? inverse_diagonal_weights(V1[i])
+                                                               : inverse_weights(V1[i]);
+          ok2 = ok2 && iw.ok;
+          if (iw.ok) ob[i] = iw.omega;
+        }
+        if (!ok2) continue;
+        sb = stack(wb, nb, ob, first, last);
+        res = detail::optimise(m, sb.taus, sb.nu_hat, sb.R, opt.fit.max_iterations, held);
+        if (!res.usable) continue;
+      }
       q[static_cast<std::size_t>(b)] =
           weighted_objective(sb.nu_hat, m.wavelet_variance(sb.taus), sb.omega);
     }
