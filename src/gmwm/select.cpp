@@ -188,8 +188,9 @@ std::size_t choose_candidate(const std::vector<Candidate>& ranked, const SelectO
     if (ranked[i].eligible) sel = i;
   if (sel == ranked.size()) {
     sel = 0;
-    message = "no candidate fitted without a degeneracy or a failure; the smallest criterion (" +
-              ranked[0].text + ") is reported";
+    message += std::string(message.empty() ? "" : "; ") +
+               "no candidate fitted without a degeneracy or a failure; the smallest criterion (" +
+               ranked[0].text + ") is reported";
   }
   if (opt.criterion == Criterion::smallest_adequate) {
     std::size_t best = ranked.size();
@@ -201,8 +202,9 @@ std::size_t choose_candidate(const std::vector<Candidate>& ranked, const SelectO
     if (best != ranked.size()) {
       sel = best;
     } else {
-      message = "no candidate passes the J-test at α = " + format_number(opt.fit.alpha) +
-                "; selected by the criterion instead";
+      message += std::string(message.empty() ? "" : "; ") +
+                 "no candidate passes the J-test at α = " + format_number(opt.fit.alpha) +
+                 "; selected by the criterion instead";
     }
   }
   return sel;
@@ -234,6 +236,13 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
   out.wv_covariance = out.maximal.wv_covariance;
   out.timings.maximal = seconds_since(t0);
   const int first = out.maximal.first_level, last = out.maximal.last_level;
+  // J/dof > 20: far beyond what a correct model gives even at N = 1e6 with a slightly wrong
+  // catalogue model (J/dof ≈ 2–10 for the ADIS16405 gyros, docs/validation.md).
+  if (const auto& jt = out.maximal.j_test; jt.computed && jt.statistic > 20.0 * jt.dof)
+    out.message = "the maximal model misses the data (J = " + format_number(jt.statistic) + " on " +
+                  std::to_string(jt.dof) +
+                  " dof): every candidate is ranked against a model that does not fit; check the "
+                  "WV plot, the levels (--levels) or the maximal model";
   const int L = last - first + 1;
   if (out.wv_covariance.rows() != L)
     throw InvalidArgument("gmwm::select: the maximal model's fit gave no WV covariance (" +
@@ -356,7 +365,10 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
     const Eigen::VectorXd f = detail::linearised_objectives(ranked[i].r, ranked[i].H, out.omega, E);
     const Eigen::VectorXd d = (f - f_sel).array() + (c.optimism - s_sel.c.optimism);
     std::vector<double> dv(d.data(), d.data() + d.size());
-    c.equivalent = detail::percentile(std::move(dv), opt.fit.alpha / 2) <= 0.0;
+    // A tolerance of 1e-9 of the criterion: candidates that are the same fit (a degenerate one and
+    // the smaller one it equals) differ by rounding only.
+    c.equivalent = detail::percentile(std::move(dv), opt.fit.alpha / 2) <=
+                   1e-9 * std::max(1.0, std::abs(s_sel.c.criterion));
   }
   out.timings.candidates = seconds_since(t0);
 

@@ -201,7 +201,8 @@ PooledSelection select_pooled(std::span<const SeriesView> reps, const process::M
       for (const auto k : resample[static_cast<std::size_t>(b)]) s += diff(k);
       means[static_cast<std::size_t>(b)] = s / static_cast<double>(K);
     }
-    cands[i].equivalent = detail::percentile(std::move(means), opt.fit.alpha / 2) <= 0.0;
+    cands[i].equivalent = detail::percentile(std::move(means), opt.fit.alpha / 2) <=
+                          1e-9 * std::max(1.0, std::abs(cands[sel].criterion));
   }
   out.timings.candidates = seconds_since(t0);
   out.candidates = std::move(cands);

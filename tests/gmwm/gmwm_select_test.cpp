@@ -199,6 +199,17 @@ TEST(GmwmSelect, ASlowGmIsARandomWalkOverTheScalesAGmWithItsKneeInsideIsNot) {
   EXPECT_GT(detail::random_walk_equivalent(knee[0], taus, se).max_deviation, 10.0);
 }
 
+TEST(GmwmSelect, SaysWhenTheMaximalModelMissesTheData) {
+  // A strong AR1 bump that WN + RW + DR cannot follow: J = 608 on 12 dof.
+  const auto x = testing::simulate("WN(0.01)+AR1(phi=0.99,sigma2=1)", 100000, 9);
+  SeriesView v;
+  v.samples = x;
+  const Selection s = select(v, process::Model::parse("WN+RW+DR"), quick());
+  EXPECT_THAT(s.message, HasSubstr("the maximal model misses the data"));
+  const Selection ok = select(v, process::Model::parse("WN+AR1+RW"), quick());
+  EXPECT_THAT(ok.message, ::testing::Not(HasSubstr("misses the data")));
+}
+
 TEST(GmwmSelect, OrderOfTheMaximalModelDoesNotMatter) {
   const auto x = testing::simulate("WN(1)+AR1(phi=0.95,sigma2=0.05)+RW(1e-5)", 40000, 21);
   SeriesView v;
