@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build g++ git pkg-config
   libeigen3-dev libceres-dev libcli11-dev libfmt-dev nlohmann-json3-dev libyaml-cpp-dev
-  libfast-float-dev libboost-dev zlib1g-dev
+  libfast-float-dev libboost-dev zlib1g-dev libgeographiclib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang clang-14 libclang-rt-14-dev libfuzzer-14-dev clang-format
   python3 python3-numpy python3-matplotlib bc time

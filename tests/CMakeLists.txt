@@ -51,11 +51,19 @@ function(latent_module_tests module)
   endforeach()
 endfunction()
 
-foreach(module IN ITEMS core io process variance gmwm statespace cli)
+foreach(module IN ITEMS core io process variance gmwm statespace nav cli)
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${module})
     latent_module_tests(${module})
   endif()
 endforeach()
+
+# The nav tests check the geodesy against GeographicLib (test-only dependency).
+if(TARGET test_nav)
+  find_library(GEOGRAPHICLIB_LIBRARY GeographicLib REQUIRED)
+  find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/NormalGravity.hpp REQUIRED)
+  target_link_libraries(test_nav PRIVATE ${GEOGRAPHICLIB_LIBRARY})
+  target_include_directories(test_nav SYSTEM PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})
+endif()
 
 # The CLI tests run the real `latent` binary on real files.
 foreach(exe IN ITEMS test_cli test_cli_reference)

@@ -1,0 +1,163 @@
+// Emulation and mechanisation on synthetic trajectories (no ../shared needed): the emulated
+// signals against their closed forms, and the noise-free round trip.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "latent/core/error.hpp"
+#include "nav_test_util.hpp"
+
+namespace latent::nav {
+namespace {
+
+using testing::deg;
+
+const Geodetic origin{46.56906655 * deg, 6.54108161 * deg, 517.891};
+
+Trajectory static_trajectory(double span_s, double rate_hz, double yaw_rad = 30 * deg) {
+  return testing::make_trajectory(span_s, rate_hz, [=](double) {
+    return std::pair{origin, Euler{0.0, 0.0, yaw_rad}};
+  });
+}
+
+TEST(NavEmulate, StaticSignalsAreEarthRateAndGravityReaction) {
+  const Euler att{2 * deg, -3 * deg, 30 * deg};
+  const Trajectory tr = testing::make_trajectory(10, 100, [&](double) {
+    return std::pair{origin, att};
+  });
+  const EmulateResult imu = emulate(tr);
+  ASSERT_EQ(imu.samples(), 1000u);
+  const Eigen::Matrix3d C_bn = C_nb_from_euler(att).transpose();
+  const Eigen::Vector3d w = C_bn * omega_ie_n(origin.lat_rad);
+  const Eigen::Vector3d f = -(C_bn * gravity_n(origin));
+  for (std::size_t i = 1; i <= imu.samples(); ++i) {
+    // Exact in theory; round-off: the rotation vector of a quaternion whose parts are O(1) is
+    // resolved to ~2 ulp(1) = 4.4e-16 rad, i.e. 4.4e-14 rad/s at Δt = 0.01 s.
+    ASSERT_LT((imu.gyro_rad_s[i] - w).norm(), 5e-14) << i;
+    ASSERT_LT((imu.accel_m_s2[i] - f).norm(), 1e-11) << i;
+  }
+}
+
+TEST(NavEmulate, StaticRoundTripOverTenMinutes) {
+  const EmulateResult imu = emulate(static_trajectory(600, 100));
+  const testing::RoundTrip r = testing::round_trip(imu);
+  // Round-off only (the spline of a constant is the constant): 60000 steps of 1e-16 relative
+  // errors on 6.4e6 m radii, amplified at most ×3 by the vertical channel over 600 s; the
+  // attitude gains at most ~1 ulp(1) = 2.2e-16 rad per step: 60000 steps, 1.3e-11 rad.
+  EXPECT_LT(r.max_position_m, 1e-6);
+  EXPECT_LT(r.max_attitude_rad, 2e-11);
+}
+
+TEST(NavEmulate, ConstantNorthVelocitySeesCoriolisAndTransportRate) {
+  const double v = 20.0;
+  const double rn = meridian_radius(origin.lat_rad) + origin.h_m;
+  const Trajectory tr = testing::make_trajectory(60, 100, [&](double t) {
+    return std::pair{Geodetic{origin.lat_rad + v * t / rn, origin.lon_rad, origin.h_m},
+                     Euler{0.0, 0.0, 0.0}};
+  });
+  const EmulateResult imu = emulate(tr);
+  // Level, heading north: body = NED. f^n = v̇ − g + (2ω_ie + ω_en) × v, ω_ib^b = ω_ie + ω_en.
+  for (std::size_t i = 10; i < imu.samples(); i += 500) {
+    const NavState& s = imu.reference[i];
+    const Eigen::Vector3d vn(v, 0, 0);
+    const Eigen::Vector3d w = omega_ie_n(s.position.lat_rad) + omega_en_n(s.position, vn);
+    const Eigen::Vector3d f =
+        -gravity_n(s.position) +
+        (omega_ie_n(s.position.lat_rad) * 2 + omega_en_n(s.position, vn)).cross(vn);
+    // v_N changes with R_N along the run: v̇ = v·Ṙ_N/R_N ≈ 6e-7 m/s². And the latitude is held
+    // to ulp(0.81 rad) = 1.1e-16 rad = 7e-10 m: its second differences over Δt² = 1e-4 s² give
+    // accelerations of a few 7e-6 m/s² (round-off of the trajectory itself): 3e-5.
+    EXPECT_LT((imu.accel_m_s2[i] - f).norm(), 3e-5) << i;
+    EXPECT_LT((imu.gyro_rad_s[i] - w).norm(), 1e-11) << i;
+  }
+  const testing::RoundTrip r = testing::round_trip(imu);
+  EXPECT_LT(r.max_position_m, 1e-6);
+  EXPECT_LT(r.max_velocity_m_s, 1e-9);
+  EXPECT_LT(r.max_attitude_rad, 2e-12);  // 6000 steps of ≤ 2.2e-16 rad
+}
+
+// A coordinated level turn (radius 200 m at 20 m/s, bank atan(v²/(R g))) with a slow climb.
+Trajectory turn(double span_s, double rate_hz) {
+  const double R = 200, v = 20, rate = v / R;
+  const double g = normal_gravity(origin.lat_rad, origin.h_m);
+  const double bank = std::atan(v * v / (R * g));
+  return testing::make_trajectory(span_s, rate_hz, [=](double t) {
+    const Eigen::Vector3d x(R * std::sin(rate * t), R * (1 - std::cos(rate * t)),
+                            -5 * std::sin(0.05 * t));
+    return std::pair{ned_to_geodetic(x, origin), Euler{bank, 0.0, rate * t}};
+  });
+}
+
+TEST(NavEmulate, CoordinatedTurnSignalsArePhysical) {
+  const EmulateResult imu = emulate(turn(120, 100));
+  for (std::size_t i = 100; i + 100 < imu.samples(); i += 97) {
+    // |ω_ib^b| = turn rate 0.1 rad/s, give or take Earth rate (7.3e-5), transport rate (3e-6)
+    // and the climb's pitch-free path (the attitude does not follow the 0.25 m/s climb): 1e-4.
+    EXPECT_NEAR(imu.gyro_rad_s[i].norm(), 0.1, 1e-4) << i;
+    // Coordinated: no lateral specific force, give or take Coriolis 2Ω·v ≈ 2.9e-3 m/s² and the
+    // climb's vertical acceleration (≤ 5·0.05² = 0.0125 m/s²) projected by the 11.5° bank
+    // (≤ 2.5e-3): 6e-3.
+    EXPECT_LT(std::abs(imu.accel_m_s2[i].y()), 6e-3) << i;
+  }
+}
+
+TEST(NavEmulate, CoordinatedTurnRoundTripAtTrajectoryAndOtherRates) {
+  const Trajectory tr = turn(120, 100);
+  for (double rate : {0.0, 200.0, 50.0, 137.0}) {
+    SCOPED_TRACE(rate);
+    const EmulateResult imu = emulate(tr, {.imu_rate_hz = rate});
+    const testing::RoundTrip r = testing::round_trip(imu);
+    // Against the emulator's reference states: round-off (velocity and attitude are inverted
+    // exactly; the position is the same trapezoid on both sides).
+    EXPECT_LT(r.max_position_m, 1e-6);
+    EXPECT_LT(r.max_velocity_m_s, 1e-8);
+    EXPECT_LT(r.max_attitude_rad, 1e-11);
+    // Against the interpolated trajectory: the trapezoid bound Δt²/12·max|s̈| of emulate.hpp;
+    // s̈ is the centripetal 2 m/s² here: 1.7e-5 m at 100 Hz, 6.7e-5 m at 50 Hz. A rate that does
+    // not divide the trajectory's puts knots inside IMU intervals, where the telescoping breaks
+    // by O(Δt³·|Δs⃛|) per knot: still < 1e-4 m.
+    EXPECT_LT(imu.position_offset_m, 1e-4);
+  }
+}
+
+TEST(NavEmulate, PositionOffsetFollowsTheTrapezoidBound) {
+  const Trajectory tr = turn(60, 100);
+  const EmulateResult imu = emulate(tr);
+  const TrajectoryInterpolant interp(tr);
+  double bound = 0;
+  for (double t : tr.time_s)
+    bound = std::max(bound, interp.position_second_derivative_m_s2(t).norm());
+  bound *= 0.01 * 0.01 / 12;
+  // Equality up to round-off is the claim (the telescoped sum is exact for cubic pieces): the
+  // offset is within 1 % + 1e-9 m of its bound, and not far below it.
+  EXPECT_LE(imu.position_offset_m, bound * 1.01 + 1e-9);
+  EXPECT_GE(imu.position_offset_m, bound * 0.5);
+  EXPECT_LT(testing::max_position_error_vs_samples(tr, imu), bound * 1.01 + 1e-9);
+}
+
+TEST(NavEmulate, BadInputIsRefused) {
+  Trajectory tr = turn(1, 100);
+  EXPECT_THROW(emulate(tr, {.imu_rate_hz = -1}), InvalidArgument);
+  EXPECT_THROW(emulate(tr, {.imu_rate_hz = 1}), InvalidArgument);  // 2 epochs over 1 s
+  Trajectory two = tr;
+  two.time_s.resize(2);
+  two.position.resize(2);
+  two.attitude.resize(2);
+  EXPECT_THROW(emulate(two), InvalidArgument);
+  Trajectory back = tr;
+  back.time_s[5] = back.time_s[4];
+  EXPECT_THROW(emulate(back), InvalidArgument);
+  Trajectory up = tr;
+  up.attitude[3].pitch_rad = std::numbers::pi / 2;
+  EXPECT_THROW(emulate(up), InvalidArgument);
+}
+
+TEST(NavMechanisation, RefusesBadIncrements) {
+  Mechanisation m(NavState{});
+  EXPECT_THROW(m.step({0.0, {}, {}}), InvalidArgument);
+  EXPECT_THROW(m.step({std::nan(""), {}, {}}), InvalidArgument);
+  EXPECT_THROW(m.step({0.01, Eigen::Vector3d(INFINITY, 0, 0), {}}), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace latent::nav
