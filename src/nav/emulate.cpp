@@ -59,7 +59,10 @@ EmulateResult emulate(const Trajectory& trajectory_in, const EmulateOptions& opt
     const double dt = next.time_s - s.time_s;
     // Position: what the mechanisation's trapezoid gives, so that every term below is evaluated
     // at the state the mechanisation will hold.
-    next.position = detail::position_update(s.position, s.v_n, next.v_n, dt);
+    const NavState* prev = k > 0 ? &r.reference[k - 1] : nullptr;
+    next.position = detail::position_update(
+        prev != nullptr ? &prev->position : nullptr, prev != nullptr ? &prev->v_n : nullptr,
+        prev != nullptr ? s.time_s - prev->time_s : 0.0, s.position, s.v_n, next.v_n, dt);
     const Geodetic on_spline = interp.position(next.time_s);
     r.position_offset_m =
         std::max(r.position_offset_m, geodetic_to_ned(next.position, on_spline).norm());

@@ -15,6 +15,14 @@ Mechanisation::Mechanisation(const NavState& initial, const MechanisationOptions
   state_.q_nb.normalize();
 }
 
+void Mechanisation::set_state(const NavState& s) {
+  previous_.position.lat_rad += s.position.lat_rad - state_.position.lat_rad;
+  previous_.position.lon_rad += s.position.lon_rad - state_.position.lon_rad;
+  previous_.position.h_m += s.position.h_m - state_.position.h_m;
+  previous_.v_n += s.v_n - state_.v_n;
+  state_ = s;
+}
+
 void Mechanisation::step(const ImuIncrement& imu) {
   if (!(std::isfinite(imu.dt_s) && imu.dt_s > 0.0))
     throw InvalidArgument(
@@ -38,7 +46,9 @@ void Mechanisation::step(const ImuIncrement& imu) {
   next.v_n = s.v_n + (Eigen::Matrix3d::Identity() - 0.5 * skew(mid.zeta_n)) * (C_nb * dv_rot) +
              mid.dv_gc_n;
   if (options_.hold_vertical) next.v_n.z() = s.v_n.z();
-  next.position = detail::position_update(s.position, s.v_n, next.v_n, dt);
+  next.position = detail::position_update(has_previous_ ? &previous_.position : nullptr,
+                                          has_previous_ ? &previous_.v_n : nullptr, previous_dt_s_,
+                                          s.position, s.v_n, next.v_n, dt);
   if (options_.hold_vertical) next.position.h_m = s.position.h_m;
   const Eigen::Vector3d zeta =
       detail::frame_rotation(s.position, s.v_n, next.position, next.v_n, dt);

@@ -23,21 +23,38 @@ MidTerms mid_terms(const Geodetic& p_prev, const Eigen::Vector3d& v_prev, double
   return t;
 }
 
-Geodetic position_update(const Geodetic& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_next,
+namespace {
+
+double lat_rate(const Geodetic& p, const Eigen::Vector3d& v) {
+  return v.x() / (meridian_radius(p.lat_rad) + p.h_m);
+}
+double lon_rate(const Geodetic& p, const Eigen::Vector3d& v) {
+  return v.y() / ((transverse_radius(p.lat_rad) + p.h_m) * std::cos(p.lat_rad));
+}
+
+}  // namespace
+
+Geodetic position_update(const Geodetic* p_prev, const Eigen::Vector3d* v_prev, double dt_prev,
+                         const Geodetic& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_next,
                          double dt) {
+  // step(y, ẏ_{k−1}, ẏ_k, ẏ_{k+1}) → y_{k+1}.
+  const double r = p_prev != nullptr ? dt / dt_prev : 0.0;
+  const auto step = [&](double y_prev, double y, double m_prev, double m, double m_next) {
+    if (p_prev == nullptr) return y + 0.5 * dt * (m + m_next);
+    return y + dt / 3.0 * (r * (m_prev + 2.0 * m) + 2.0 * m + m_next) - r * r * (y - y_prev);
+  };
+  const Geodetic pp = p_prev != nullptr ? *p_prev : p;
+  const Eigen::Vector3d vp = v_prev != nullptr ? *v_prev : v;
   Geodetic q;
-  q.h_m = p.h_m - 0.5 * dt * (v.z() + v_next.z());
-  const double lat_rate = v.x() / (meridian_radius(p.lat_rad) + p.h_m);
-  q.lat_rad = p.lat_rad + dt * lat_rate;
-  // Fixed point on φ⁺ = φ + ½Δt(v_N/(R_N(φ)+h) + v_N⁺/(R_N(φ⁺)+h⁺)): the contraction factor is
-  // ½Δt·|∂(v_N/(R_N+h))/∂φ| < 1e-8, three passes reach round-off.
+  q.h_m = step(pp.h_m, p.h_m, -vp.z(), -v.z(), -v_next.z());
+  const double lat_m_prev = lat_rate(pp, vp), lat_m = lat_rate(p, v);
+  q.lat_rad = p.lat_rad + dt * lat_m;
+  q.lon_rad = p.lon_rad;
+  // The contraction factor of the fixed point is ½Δt·|∂ẏ/∂φ| < 1e-8: three passes reach
+  // round-off.
   for (int i = 0; i < 3; ++i)
-    q.lat_rad =
-        p.lat_rad + 0.5 * dt * (lat_rate + v_next.x() / (meridian_radius(q.lat_rad) + q.h_m));
-  const double lon_rate = v.y() / ((transverse_radius(p.lat_rad) + p.h_m) * std::cos(p.lat_rad));
-  const double lon_rate_next =
-      v_next.y() / ((transverse_radius(q.lat_rad) + q.h_m) * std::cos(q.lat_rad));
-  q.lon_rad = p.lon_rad + 0.5 * dt * (lon_rate + lon_rate_next);
+    q.lat_rad = step(pp.lat_rad, p.lat_rad, lat_m_prev, lat_m, lat_rate(q, v_next));
+  q.lon_rad = step(pp.lon_rad, p.lon_rad, lon_rate(pp, vp), lon_rate(p, v), lon_rate(q, v_next));
   return q;
 }
 

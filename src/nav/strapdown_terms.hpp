@@ -28,8 +28,15 @@ inline Eigen::Vector3d sculled(const Eigen::Vector3d& dtheta_prev, const Eigen::
   return dv + 0.5 * dtheta.cross(dv) + (dtheta_prev.cross(dv) + dv_prev.cross(dtheta)) / 12.0;
 }
 
-// Trapezoidal position update with each end's radii (the implicit latitude solved by fixed point).
-Geodetic position_update(const Geodetic& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_next,
+// Position update. First interval (no history): trapezoidal in (φ, λ, h). Afterwards the
+// two-step rule that holds exactly between the knots of any C² cubic spline (continuity of its
+// second derivative at t_k), with y ∈ {φ, λ, h}, ẏ from each epoch's velocity and radii, and
+// Δy₋ = y_k − y_{k−1}:
+//   Δy = (Δt/3)[(Δt/Δt₋)(ẏ_{k−1} + 2ẏ_k) + 2ẏ_k + ẏ_{k+1}] − (Δt/Δt₋)² Δy₋
+// (Simpson's rule over two intervals when Δt = Δt₋). The implicit latitude (ẏ_{k+1} depends on
+// φ_{k+1} through R_N) is solved by fixed point.
+Geodetic position_update(const Geodetic* p_prev, const Eigen::Vector3d* v_prev, double dt_prev,
+                         const Geodetic& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_next,
                          double dt);
 
 // ζ = ½(ω_in^n(p, v) + ω_in^n(p⁺, v⁺)) Δt: the rotation of the NED frame over the interval.

@@ -120,19 +120,30 @@ TEST(NavEmulate, CoordinatedTurnRoundTripAtTrajectoryAndOtherRates) {
   }
 }
 
-TEST(NavEmulate, PositionOffsetFollowsTheTrapezoidBound) {
-  const Trajectory tr = turn(60, 100);
+TEST(NavEmulate, PositionOffsetIsTheFirstIntervalsTrapezoidTerm) {
+  // A path that starts at rest with an acceleration growing from zero (north t³/6 m, east
+  // 50 sin(0.2 t) m: s̈ = [t, −2 sin(0.2 t)] m/s², up to 20 m/s² at 20 s), so that the first
+  // interval's s̈(t₁) ≈ 0.01 m/s² is far below max|s̈|: only that interval's trapezoid term
+  // Δt²/12·s̈(t₁) should remain (emulate.hpp), not the Δt²/12·max|s̈| a trapezoid rule gives.
+  const Trajectory tr = testing::make_trajectory(20, 100, [=](double t) {
+    const Eigen::Vector3d x(t * t * t / 6, 50 * std::sin(0.2 * t), 0.0);
+    return std::pair{ned_to_geodetic(x, origin), Euler{0.1, 0.05, 0.2 * t}};
+  });
   const EmulateResult imu = emulate(tr);
   const TrajectoryInterpolant interp(tr);
-  double bound = 0;
+  double max_acc = 0;
   for (double t : tr.time_s)
-    bound = std::max(bound, interp.position_second_derivative_m_s2(t).norm());
-  bound *= 0.01 * 0.01 / 12;
-  // Equality up to round-off is the claim (the telescoped sum is exact for cubic pieces): the
-  // offset is within 1 % + 1e-9 m of its bound, and not far below it.
-  EXPECT_LE(imu.position_offset_m, bound * 1.01 + 1e-9);
-  EXPECT_GE(imu.position_offset_m, bound * 0.5);
-  EXPECT_LT(testing::max_position_error_vs_samples(tr, imu), bound * 1.01 + 1e-9);
+    max_acc = std::max(max_acc, interp.position_second_derivative_m_s2(t).norm());
+  const double dt2_12 = 0.01 * 0.01 / 12;
+  const double first = dt2_12 * interp.position_second_derivative_m_s2(tr.time_s[1]).norm();
+  std::printf("offset %.3e m, first-interval term %.3e m, trapezoid bound %.3e m\n",
+              imu.position_offset_m, first, dt2_12 * max_acc);
+  ASSERT_LT(first, 0.5 * dt2_12 * max_acc);  // the construction separates the two claims
+  // Equal up to round-off: the latitude's ulp is 7e-10 m, and each parity of the two-step rule
+  // keeps its own round-off, a random walk over 1000 steps: ~2e-8 m. The trapezoid bound is
+  // 2000 times larger, so this separates the schemes.
+  EXPECT_NEAR(imu.position_offset_m, first, 1e-3 * first + 2e-8);
+  EXPECT_LE(testing::max_position_error_vs_samples(tr, imu), first * 1.001 + 2e-8);
 }
 
 TEST(NavEmulate, BadInputIsRefused) {

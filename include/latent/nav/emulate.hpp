@@ -7,10 +7,13 @@
 // angles between samples). The increments of each interval are the ones that make one step of
 // Mechanisation go exactly from the state at the interval's start to the state at its end: the
 // exact inverse of the scheme in mechanisation.hpp. Mechanising them therefore reproduces the
-// velocity and attitude to round-off; the position follows the trapezoidal integral of the spline
-// velocity, which differs from the spline by Δt²/12·(s̈(t_k) − s̈(t_0)) at epoch k (the cubic
-// pieces make the trapezoid error telescope; s̈(t_0) = 0 for a natural spline): the round-trip
-// position bound, a fraction of a millimetre for the course's trajectories.
+// velocity and attitude to round-off. The position rule of the mechanisation is exact between the
+// knots of a C² cubic spline, so the positions are reproduced too, except for the first interval,
+// which has no history and is trapezoidal: its error e₁ = Δt²/12·s̈(t₁) (s̈(t₀) = 0 for a natural
+// spline) stays on every other epoch (the two-step rule maps e_{k+1} = e_{k−1}), and nothing
+// accumulates. With an IMU rate that puts trajectory knots inside IMU intervals, each such knot
+// adds an error of O(Δt³·|Δs⃛|); position_offset_m reports what results.
+
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,7 +39,7 @@ struct EmulateResult {
   // The state a mechanisation follows at every IMU epoch (reference[0] is its initial state).
   std::vector<NavState> reference;
   // max over epochs of |reference position − interpolant position| [m]: the round-trip position
-  // bound above, evaluated.
+  // error above, evaluated.
   double position_offset_m = 0.0;
 
   std::size_t samples() const { return time_s.empty() ? 0 : time_s.size() - 1; }

@@ -4,12 +4,14 @@
 // per IMU interval:
 //   velocity  v⁺ = v + (I − ½[ζ̃]×) C_nb (Δv + ½Δθ×Δv + (Δθ₋×Δv + Δv₋×Δθ)/12)
 //                    + (g − (2ω_ie + ω_en)×v)|_mid Δt                  (two-sample sculling)
-//   position  trapezoidal in (φ, λ, h) with each end's radii of curvature
+//   position  in (φ, λ, h) with each epoch's radii of curvature: trapezoidal over the first
+//             interval, then the two-step rule that is exact for C² cubic splines (Simpson's rule
+//             over two intervals at a constant rate; src/nav/strapdown_terms.hpp)
 //   attitude  C_nb⁺ = exp(−[ζ]×) C_nb exp([Δθ + Δθ₋×Δθ/12]×)           (two-sample coning)
 // where Δθ₋, Δv₋ are the previous interval's increments, ζ̃ = ω_in^n Δt at the mid-interval state
 // extrapolated from the last two epochs, and ζ = ½(ω_in^n + ω_in^n⁺)Δt. nav::emulate inverts this
 // step exactly, so a noise-free round trip reproduces the reference trajectory to round-off in
-// velocity and attitude (position: see emulate.hpp).
+// velocity and attitude, and in position up to the first interval's trapezoid term (emulate.hpp).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -46,8 +48,10 @@ class Mechanisation {
   // an increment is not finite.
   void step(const ImuIncrement& imu);
   const NavState& state() const { return state_; }
-  // Replaces the current state (closed-loop feedback); the increment history is kept.
-  void set_state(const NavState& s) { state_ = s; }
+  // Replaces the current state (closed-loop feedback). The increment history is kept and the
+  // previous epoch is shifted by the same position and velocity change, so that the two-step
+  // position rule continues from the corrected state instead of undoing the correction.
+  void set_state(const NavState& s);
 
  private:
   MechanisationOptions options_;

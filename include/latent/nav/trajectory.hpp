@@ -19,9 +19,12 @@
 
 namespace latent::nav {
 
-// The origin of the course's NED trajectories: 46.56906655° N, 6.54108161° E, 517.891 m.
-inline constexpr Geodetic course_origin{46.56906655 * std::numbers::pi / 180.0,
-                                        6.54108161 * std::numbers::pi / 180.0, 517.891};
+// The origin of the course's NED trajectories: 0.81278354095 rad, 0.11416341074 rad, 517.891 m,
+// i.e. 46.56906655° N, 6.54108161° E to the README's 8 decimals (which are 0.46 mm off). These
+// radian values are example_5's first ellipsoidal sample, whose NED form is (0, 0, 0); with them
+// every NED file is the tangent-plane image of its ellipsoidal twin to 4e-9 m
+// (tests/nav/nav_reference_test.cpp).
+inline constexpr Geodetic course_origin{0.81278354095, 0.11416341074, 517.891};
 
 // |pitch| must stay below 90° − this margin [rad] (≈ 0.057°): Euler ZYX is singular at ±90°, and
 // near it roll and yaw (and their interpolation) amplify any error by 1/cos(pitch).
