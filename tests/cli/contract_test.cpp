@@ -580,5 +580,54 @@ TEST_F(CliContract, DashIsStandardOutput) {
   EXPECT_EQ(changed_names(before, snapshot(data_->path())), "");
 }
 
+// Issue 13: latent nav emulate, its bad trajectories and flags (same contract as the table above).
+TEST_F(CliContract, NavEmulateBadInputsGiveTheirExitCodeMessageAndNoFile) {
+  const std::string h = "t_s,x_N_m,x_E_m,x_D_m,roll_rad,pitch_rad,yaw_rad\n";
+  write_text(*data_ / "traj.csv", h + "0,0,0,0,0,0,0\n0.01,0.1,0,0,0,0,0\n0.02,0.2,0,0,0,0,0\n");
+  write_text(*data_ / "traj_back.csv",
+             h + "0,0,0,0,0,0,0\n0.02,0.1,0,0,0,0,0\n0.01,0.2,0,0,0,0,0\n");
+  write_text(*data_ / "traj_up.csv",
+             h + "0,0,0,0,0,0,0\n0.01,0.1,0,0,0,1.5707963267948966,0\n0.02,0.2,0,0,0,0,0\n");
+  write_text(*data_ / "traj_two.csv", h + "0,0,0,0,0,0,0\n0.01,0.1,0,0,0,0,0\n");
+  write_text(*data_ / "traj_ell.csv",
+             "t_s,lat_rad,lon_rad,alt_m,roll_rad,pitch_rad,yaw_rad\n0,0.8,0.1,500,0,0,0\n"
+             "0.01,0.8,0.1,500,0,0,0\n0.02,0.8,0.1,500,0,0,0\n");
+  const std::vector<Case> cases = {
+      {"13", "nav emulate --trajectory {traj_back.csv} -o {new.csv}", 2,
+       "line 4: time 0.01 s does not increase"},
+      {"13", "nav emulate --trajectory {traj_up.csv} -o {new.csv}", 2,
+       "line 3: pitch 1.5707963267948966 rad (90°) is at ±90°"},
+      {"13", "nav emulate --trajectory {traj_two.csv} -o {new.csv}", 2,
+       "2 epoch(s), expected at least 3"},
+      {"13", "nav emulate --trajectory {w.csv} -o {new.csv}", 2, "expected t_s, x_N_m"},
+      {"13", "nav emulate --trajectory {traj_ell.csv} --origin 46,6,500 -o {new.csv}", 2,
+       "applies to NED files only"},
+      {"13", "nav emulate --trajectory {nosuch.csv} -o {new.csv}", 2, "No such file or directory"},
+      {"13", "nav emulate --trajectory {adir} -o {new.csv}", 2, "is a directory"},
+      {"13", "nav emulate --trajectory {traj.csv} -o {traj.csv}", 2, "is the input file"},
+      {"13", "nav emulate --trajectory {traj.csv} -o {new.json}", 1,
+       "expected a file name ending in .csv"},
+      {"13", "nav emulate --trajectory {traj.csv} --imu-rate 0 -o {new.csv}", 1,
+       "expected a finite number > 0 [Hz]"},
+      {"13", "nav emulate --trajectory {traj.csv} --imu-rate 1 -o {new.csv}", 2,
+       "expected at least 3"},
+      {"13", "nav emulate --trajectory {traj.csv} --origin 46,6 -o {new.csv}", 1, "2 value(s)"},
+      {"13", "nav emulate --trajectory {traj.csv} --origin 95,6,0 -o {new.csv}", 1, "latitude 95°"},
+      {"13", "nav emulate --trajectory {traj.csv} --origin 46,abc,0 -o {new.csv}", 1,
+       "'abc' is not a finite number"},
+      {"13", "nav emulate --trajectory {traj.csv}", 1, "--output is required"},
+      {"13", "nav", 1, "A subcommand is required"},
+  };
+  for (const auto& c : cases) check(c);
+  // And the good file works, writing exactly its output.
+  const auto r =
+      run_cli("nav emulate --trajectory " + path("traj.csv") + " -o -", scratch_->path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "time_s[s],gyro_x[rad/s],gyro_y[rad/s],gyro_z[rad/s],accel_x[m/s²],accel_y[m/s²],"
+            "accel_z[m/s²]");
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // header + 2 intervals
+}
+
 }  // namespace
 }  // namespace latent::testing

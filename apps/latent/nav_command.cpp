@@ -1,0 +1,10 @@
+// latent nav …: the navigation verbs (issue 13), a subcommand group so that `nav run` and
+// `nav mc` join `nav emulate` under one name.
+#include "commands.hpp"
+
+void register_nav_command(CLI::App& app) {
+  auto* nav = app.add_subcommand(
+      "nav", "Navigation: emulate IMU signals along a reference trajectory (INS/GNSS to follow)");
+  nav->require_subcommand(1, 1);
+  register_nav_emulate_command(*nav);
+}
