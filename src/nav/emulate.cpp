@@ -37,11 +37,26 @@ EmulateResult emulate(const Trajectory& trajectory_in, const EmulateOptions& opt
                     options.imu_rate_hz));
   Trajectory tr = trajectory_in;
   validate_trajectory(tr);
-  const TrajectoryInterpolant interp(tr);
   const bool own_epochs = options.imu_rate_hz == 0.0;
   EmulateResult r;
   r.time_s = imu_epochs(tr, options.imu_rate_hz);
   const std::size_t n = r.time_s.size();
+  // At another rate, the trajectory is first resampled at the IMU epochs (its spline, Euler
+  // angles included) and splined again through them: the mechanisation's position rule is exact
+  // between the knots of a cubic spline, so the knots must be the IMU epochs (a knot inside an
+  // IMU interval would add O(Δt³·|Δs⃛|) per knot: 0.2 m over example_2 at 50 Hz).
+  if (!own_epochs) {
+    const TrajectoryInterpolant original(tr);
+    Trajectory at_imu;
+    at_imu.source = tr.source;
+    at_imu.time_s = r.time_s;
+    for (double t : r.time_s) {
+      at_imu.position.push_back(original.position(t));
+      at_imu.attitude.push_back(original.attitude(t));
+    }
+    tr = std::move(at_imu);
+  }
+  const TrajectoryInterpolant interp(tr);
   r.gyro_rad_s.assign(n, Eigen::Vector3d::Zero());
   r.accel_m_s2.assign(n, Eigen::Vector3d::Zero());
   r.reference.resize(n);
@@ -49,7 +64,7 @@ EmulateResult emulate(const Trajectory& trajectory_in, const EmulateOptions& opt
     NavState& s = r.reference[i];
     s.time_s = r.time_s[i];
     s.v_n = interp.velocity_n(s.time_s);
-    s.q_nb = q_nb_from_euler(own_epochs ? tr.attitude[i] : interp.attitude(s.time_s));
+    s.q_nb = q_nb_from_euler(tr.attitude[i]);
   }
   r.reference[0].position = interp.position(r.time_s[0]);
   Eigen::Vector3d dtheta_prev = Eigen::Vector3d::Zero(), dv_prev = Eigen::Vector3d::Zero();
@@ -57,13 +72,13 @@ EmulateResult emulate(const Trajectory& trajectory_in, const EmulateOptions& opt
     const NavState& s = r.reference[k];
     NavState& next = r.reference[k + 1];
     const double dt = next.time_s - s.time_s;
-    // Position: what the mechanisation's trapezoid gives, so that every term below is evaluated
+    // Position: what the mechanisation's position rule gives, so that every term below is evaluated
     // at the state the mechanisation will hold.
     const NavState* prev = k > 0 ? &r.reference[k - 1] : nullptr;
     next.position = detail::position_update(
         prev != nullptr ? &prev->position : nullptr, prev != nullptr ? &prev->v_n : nullptr,
         prev != nullptr ? s.time_s - prev->time_s : 0.0, s.position, s.v_n, next.v_n, dt);
-    const Geodetic on_spline = interp.position(next.time_s);
+    const Geodetic& on_spline = tr.position[k + 1];
     r.position_offset_m =
         std::max(r.position_offset_m, geodetic_to_ned(next.position, on_spline).norm());
     // Attitude: exp([φ]×) = C_nb(k)ᵀ exp([ζ]×) C_nb(k+1), then the coning term undone.

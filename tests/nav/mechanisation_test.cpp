@@ -112,10 +112,9 @@ TEST(NavEmulate, CoordinatedTurnRoundTripAtTrajectoryAndOtherRates) {
     EXPECT_LT(r.max_position_m, 1e-6);
     EXPECT_LT(r.max_velocity_m_s, 1e-8);
     EXPECT_LT(r.max_attitude_rad, 1e-11);
-    // Against the interpolated trajectory: the trapezoid bound Δt²/12·max|s̈| of emulate.hpp;
-    // s̈ is the centripetal 2 m/s² here: 1.7e-5 m at 100 Hz, 6.7e-5 m at 50 Hz. A rate that does
-    // not divide the trajectory's puts knots inside IMU intervals, where the telescoping breaks
-    // by O(Δt³·|Δs⃛|) per knot: still < 1e-4 m.
+    // Against the interpolated trajectory: the first interval's trapezoid term Δt²/12·|s̈(t₁)|
+    // of emulate.hpp; s̈ is the centripetal 2 m/s² here: 1.7e-5 m at 100 Hz, 6.7e-5 m at 50 Hz
+    // (the other rates resample the trajectory at their epochs first).
     EXPECT_LT(imu.position_offset_m, 1e-4);
   }
 }

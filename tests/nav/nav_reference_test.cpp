@@ -70,6 +70,35 @@ TEST(NavReference, RoundTripReproducesEveryCourseTrajectory) {
   }
 }
 
+TEST(NavReference, RoundTripAtOtherImuRates) {
+  LATENT_REQUIRE_SHARED_DATA(shared);
+  const fs::path dir = shared / "trajectories" / "smac_navigation";
+  for (const char* name : {"example_2_traj_ned.csv", "example_5_traj_ned.csv"}) {
+    const Trajectory tr = read_trajectory(dir / name);
+    const TrajectoryInterpolant interp(tr);
+    for (double rate : {50.0, 137.0, 200.0}) {
+      SCOPED_TRACE(::testing::Message() << name << " at " << rate << " Hz");
+      const EmulateResult imu = emulate(tr, {.imu_rate_hz = rate});
+      Mechanisation mech(imu.reference[0]);
+      double pos = 0, att = 0;
+      for (std::size_t i = 1; i < imu.time_s.size(); ++i) {
+        mech.step(imu.increment(i));
+        const double t = imu.time_s[i];
+        pos = std::max(pos, geodetic_to_ned(mech.state().position, interp.position(t)).norm());
+        att = std::max(
+            att, rotation_angle_between(mech.state().q_nb, q_nb_from_euler(interp.attitude(t))));
+      }
+      std::printf("%s at %g Hz: position %.3e m, attitude %.3e deg\n", name, rate, pos,
+                  att / testing::deg);
+      // Against the trajectory's interpolant at the IMU epochs: the same bounds, and the same
+      // first-interval term (emulate.hpp: the trajectory is resampled at the IMU epochs).
+      EXPECT_LT(pos, 0.01);
+      EXPECT_LE(pos, imu.position_offset_m + 1e-6);
+      EXPECT_LT(att / testing::deg, 1e-4);
+    }
+  }
+}
+
 TEST(NavReference, NedFilesAreTheTangentPlaneOfTheEllipsoidalOnes) {
   LATENT_REQUIRE_SHARED_DATA(shared);
   const fs::path dir = shared / "trajectories" / "smac_navigation";

@@ -11,8 +11,9 @@
 // knots of a C² cubic spline, so the positions are reproduced too, except for the first interval,
 // which has no history and is trapezoidal: its error e₁ = Δt²/12·s̈(t₁) (s̈(t₀) = 0 for a natural
 // spline) stays on every other epoch (the two-step rule maps e_{k+1} = e_{k−1}), and nothing
-// accumulates. With an IMU rate that puts trajectory knots inside IMU intervals, each such knot
-// adds an error of O(Δt³·|Δs⃛|); position_offset_m reports what results.
+// accumulates. At another IMU rate the trajectory is resampled at the IMU epochs (positions and
+// Euler angles from its splines) and splined again through them, so the same holds at the IMU
+// epochs.
 
 #include <vector>
 
@@ -25,7 +26,7 @@ namespace latent::nav {
 
 struct EmulateOptions {
   // IMU output rate [Hz]; 0 = one sample per trajectory interval (the trajectory's own epochs).
-  // Otherwise epochs t_0 + i/rate up to the trajectory's end, the trajectory interpolated.
+  // Otherwise epochs t_0 + i/rate up to the trajectory's end, the trajectory resampled there.
   double imu_rate_hz = 0.0;
 };
 
