@@ -76,16 +76,9 @@ TEST(NavEmulate, ConstantNorthVelocitySeesCoriolisAndTransportRate) {
   EXPECT_LT(r.max_attitude_rad, 2e-12);  // 6000 steps of ≤ 2.2e-16 rad
 }
 
-// A coordinated level turn (radius 200 m at 20 m/s, bank atan(v²/(R g))) with a slow climb.
+// The coordinated turn of nav_test_util.hpp.
 Trajectory turn(double span_s, double rate_hz) {
-  const double R = 200, v = 20, rate = v / R;
-  const double g = normal_gravity(origin.lat_rad, origin.h_m);
-  const double bank = std::atan(v * v / (R * g));
-  return testing::make_trajectory(span_s, rate_hz, [=](double t) {
-    const Eigen::Vector3d x(R * std::sin(rate * t), R * (1 - std::cos(rate * t)),
-                            -5 * std::sin(0.05 * t));
-    return std::pair{ned_to_geodetic(x, origin), Euler{bank, 0.0, rate * t}};
-  });
+  return testing::turn_trajectory(span_s, rate_hz, origin);
 }
 
 TEST(NavEmulate, CoordinatedTurnSignalsArePhysical) {

@@ -29,6 +29,19 @@ inline Trajectory make_trajectory(double span_s, double rate_hz,
   return tr;
 }
 
+// A coordinated level turn (radius 200 m at 20 m/s, bank atan(v²/(R g))) with a slow climb, about
+// `origin`.
+inline Trajectory turn_trajectory(double span_s, double rate_hz, const Geodetic& origin) {
+  const double R = 200, v = 20, rate = v / R;
+  const double g = normal_gravity(origin.lat_rad, origin.h_m);
+  const double bank = std::atan(v * v / (R * g));
+  return make_trajectory(span_s, rate_hz, [=](double t) {
+    const Eigen::Vector3d x(R * std::sin(rate * t), R * (1 - std::cos(rate * t)),
+                            -5 * std::sin(0.05 * t));
+    return std::pair{ned_to_geodetic(x, origin), Euler{bank, 0.0, rate * t}};
+  });
+}
+
 struct RoundTrip {
   double max_position_m = 0;  // horizontal and vertical together
   double max_attitude_rad = 0;

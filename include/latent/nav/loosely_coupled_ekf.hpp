@@ -1,0 +1,72 @@
+#pragma once
+// Loosely coupled INS/GNSS, closed-loop error-state EKF (MATHS 6; docs/navigation.md "Filter").
+//
+// Error state, estimated − true: δr (NED, m), δv (NED, m/s), ψ (attitude, rad: Ĉ_nb = (I −
+// [ψ]×)C_nb), then the sensor-error states built from the per-axis models by statespace::augment
+// (MATHS 1.3: RW, GM/AR1, DR, RC become states; WN becomes white process noise on its channel).
+// Dynamics (Titterton & Weston, Groves §14.2, the small position-dependent Coriolis terms dropped):
+//   δṙ = δv
+//   δv̇ = [f^n×] ψ − [(2ω_ie + ω_en)×] δv + (2γ/(R+h)) δr_D e_D + C_nb e_a
+//   ψ̇ = −[ω_in×] ψ + ∂ω_in/∂(δr_N, δv) − C_nb e_g
+// discretised per IMU step as Φ = I + FΔt + ½(FΔt)², Q = ½(Φ G Qc Gᵀ Φᵀ + G Qc Gᵀ)Δt.
+// The mechanisation runs on increments corrected by the current sensor-error estimate; after each
+// GNSS update δr, δv, ψ are fed back into it and reset to zero (the sensor states are kept: they
+// are the estimate the corrections use). Updates are Joseph-form (statespace::KalmanFilter).
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "latent/core/status.hpp"
+#include "latent/nav/mechanisation.hpp"
+#include "latent/process/model.hpp"
+#include "latent/statespace/kalman_filter.hpp"
+
+namespace latent::nav {
+
+struct LooselyCoupledOptions {
+  // Sensor-error models per body axis x, y, z, with values (per-sample at their rate_hz, signal
+  // unit rad/s for the gyros and m/s² for the accelerometers). Empty = no error modelled for that
+  // sensor; otherwise exactly 3 (InvalidArgument names the count).
+  std::vector<process::Model> gyro_models;
+  std::vector<process::Model> accel_models;
+  Eigen::Vector3d lever_arm_b = Eigen::Vector3d::Zero();  // IMU → GNSS antenna, body frame [m]
+  // Initial 1σ of the navigation errors (NED m, NED m/s, rad about N, E, D).
+  Eigen::Vector3d position_sigma_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_sigma_m_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d attitude_sigma_rad = Eigen::Vector3d::Zero();
+  MechanisationOptions mechanisation;
+};
+
+class LooselyCoupledEkf {
+ public:
+  static constexpr Eigen::Index nav_states = 9;
+
+  LooselyCoupledEkf(const NavState& initial, const LooselyCoupledOptions& options);
+
+  // One IMU interval (raw increments): mechanisation on the corrected increments, covariance
+  // propagation.
+  void predict(const ImuIncrement& raw);
+  // GNSS antenna position with its NED covariance [m²]: Joseph update, feedback, reset.
+  statespace::UpdateInfo update_position(const Geodetic& antenna, const Eigen::Matrix3d& R_ned_m2);
+
+  const NavState& state() const { return mech_.state(); }
+  const Eigen::MatrixXd& P() const { return kf_.P(); }
+  Eigen::Index state_dim() const { return kf_.P().rows(); }
+  // Current sensor-error estimate per channel: gyro x, y, z [rad/s], accel x, y, z [m/s²].
+  Eigen::Matrix<double, 6, 1> sensor_error_estimate() const;
+  // Its covariance (6×6), from the sensor states' covariance.
+  Eigen::Matrix<double, 6, 6> sensor_error_covariance() const;
+
+ private:
+  Mechanisation mech_;
+  statespace::KalmanFilter<Eigen::Dynamic, 3> kf_;
+  Eigen::Vector3d lever_arm_b_;
+  Eigen::Index ns_ = 0;             // sensor states
+  Eigen::MatrixXd M_;               // 6 × ns: sensor states → channel errors
+  Eigen::MatrixXd F_ss_;            // ns × ns
+  Eigen::MatrixXd G_;               // (9+ns) × q, nav rows rewritten each step
+  Eigen::MatrixXd G_sensor_white_;  // 6 × q: the channels' white noise columns
+  Eigen::MatrixXd Qc_;              // q × q
+};
+
+}  // namespace latent::nav

@@ -1,0 +1,163 @@
+// The closed-loop error-state EKF on a synthetic turn: initial errors and sensor biases are
+// recovered within the filter's own σ.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "latent/core/error.hpp"
+#include "latent/core/random.hpp"
+#include "latent/nav/loosely_coupled_ekf.hpp"
+#include "nav_test_util.hpp"
+
+namespace latent::nav {
+namespace {
+
+using testing::deg;
+
+const Geodetic origin{46.56906655 * deg, 6.54108161 * deg, 517.891};
+
+std::vector<process::Model> models(const std::string& text, double rate_hz) {
+  std::vector<process::Model> m;
+  for (int a = 0; a < 3; ++a) {
+    m.push_back(process::Model::parse(text));
+    m.back().set_rate_hz(rate_hz);
+  }
+  return m;
+}
+
+struct RunErrors {
+  Eigen::Vector3d position_m, velocity_m_s, attitude_rad;  // estimated − true (NED; ψ)
+  Eigen::Matrix<double, 9, 9> P;
+  Eigen::Matrix<double, 6, 1> sensor_estimate;
+  Eigen::Matrix<double, 6, 6> sensor_P;
+};
+
+// Runs the filter over `imu` (raw increments + `bias` per channel), GNSS every `gnss_every` steps
+// from the truth plus N(0, σ²) noise, and returns the final errors.
+RunErrors run(const EmulateResult& imu, LooselyCoupledEkf& ekf,
+              const Eigen::Matrix<double, 6, 1>& bias, double gnss_sigma, std::size_t gnss_every,
+              std::uint64_t seed, const Eigen::Vector3d& lever_arm_b = Eigen::Vector3d::Zero()) {
+  Rng rng(seed);
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity() * gnss_sigma * gnss_sigma;
+  for (std::size_t i = 1; i < imu.time_s.size(); ++i) {
+    ImuIncrement inc = imu.increment(i);
+    inc.dtheta_b += bias.head<3>() * inc.dt_s;
+    inc.dv_b += bias.tail<3>() * inc.dt_s;
+    ekf.predict(inc);
+    if (i % gnss_every == 0) {
+      const Eigen::Vector3d noise(rng.normal(), rng.normal(), rng.normal());
+      const NavState& truth = imu.reference[i];
+      const Eigen::Vector3d antenna_n = truth.q_nb.toRotationMatrix() * lever_arm_b;
+      const Geodetic measured = ned_to_geodetic(antenna_n + gnss_sigma * noise, truth.position);
+      EXPECT_EQ(ekf.update_position(measured, R).status, Status::ok);
+    }
+  }
+  const NavState& s = ekf.state();
+  const NavState& t = imu.reference.back();
+  RunErrors e;
+  e.position_m = geodetic_to_ned(s.position, t.position);
+  e.velocity_m_s = s.v_n - t.v_n;
+  // Ĉ = (I − [ψ]×) C  ⇒  [ψ]× ≈ I − Ĉ Cᵀ: ψ = −rotation vector of Ĉ Cᵀ.
+  e.attitude_rad = -rotation_vector(s.q_nb * t.q_nb.conjugate());
+  e.P = ekf.P().topLeftCorner<9, 9>();
+  e.sensor_estimate = ekf.sensor_error_estimate();
+  e.sensor_P = ekf.sensor_error_covariance();
+  return e;
+}
+
+TEST(NavLooselyCoupledEkf, RecoversInitialErrorsWithinItsSigma) {
+  const EmulateResult imu = emulate(testing::turn_trajectory(120, 100, origin));
+  NavState start = imu.reference[0];
+  start.position = ned_to_geodetic(Eigen::Vector3d(3, -2, 1), start.position);
+  start.v_n += Eigen::Vector3d(0.3, -0.2, 0.1);
+  start.q_nb = rotation_quaternion(-Eigen::Vector3d(0.5, -0.5, 3) * deg) * start.q_nb;
+  LooselyCoupledOptions o;
+  // Small white noise only (per-sample variances at 100 Hz): 1e-4 rad/s and 1e-3 m/s² per sample.
+  o.gyro_models = models("WN(sigma2=1e-8)", 100);
+  o.accel_models = models("WN(sigma2=1e-6)", 100);
+  o.position_sigma_m = Eigen::Vector3d::Constant(5);
+  o.velocity_sigma_m_s = Eigen::Vector3d::Constant(0.5);
+  o.attitude_sigma_rad = Eigen::Vector3d(1, 1, 5) * deg;
+  // A 2 m lever arm: a 3° yaw error moves the antenna by 10 cm, five GNSS σ.
+  o.lever_arm_b = Eigen::Vector3d(1.5, 1.0, -0.8);
+  LooselyCoupledEkf ekf(start, o);
+  EXPECT_EQ(ekf.state_dim(), 9);
+  const RunErrors e =
+      run(imu, ekf, Eigen::Matrix<double, 6, 1>::Zero(), 0.02, 100, 7, o.lever_arm_b);
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    // 3σ of the filter's own covariance (probability 0.27 % per component under the model;
+    // one fixed seed), and well inside the initial errors.
+    EXPECT_LT(std::abs(e.position_m[k]), 3 * std::sqrt(e.P(k, k)));
+    EXPECT_LT(std::abs(e.velocity_m_s[k]), 3 * std::sqrt(e.P(3 + k, 3 + k)));
+    EXPECT_LT(std::abs(e.attitude_rad[k]), 3 * std::sqrt(e.P(6 + k, 6 + k)));
+  }
+  EXPECT_LT(e.position_m.norm(), 0.1);
+  EXPECT_LT(e.velocity_m_s.norm(), 0.05);
+  // Yaw starts 3° off; the turn's centripetal acceleration makes it observable.
+  EXPECT_LT(std::abs(e.attitude_rad.z()), 0.2 * deg);
+  EXPECT_LT(std::sqrt(e.P(8, 8)), 0.2 * deg);
+}
+
+TEST(NavLooselyCoupledEkf, EstimatesConstantSensorBiases) {
+  const EmulateResult imu = emulate(testing::turn_trajectory(120, 100, origin));
+  LooselyCoupledOptions o;
+  o.gyro_models = models("RC(sigma2=2.5e-7)+WN(sigma2=1e-8)", 100);  // bias σ 5e-4 rad/s
+  o.accel_models = models("RC(sigma2=0.01)+WN(sigma2=1e-6)", 100);   // bias σ 0.1 m/s²
+  o.position_sigma_m = Eigen::Vector3d::Constant(0.1);
+  o.velocity_sigma_m_s = Eigen::Vector3d::Constant(0.05);
+  o.attitude_sigma_rad = Eigen::Vector3d::Constant(0.1 * deg);
+  o.lever_arm_b = Eigen::Vector3d(0.5, 0.2, -1.0);  // antenna ahead, right, above the IMU
+  LooselyCoupledEkf ekf(imu.reference[0], o);
+  EXPECT_EQ(ekf.state_dim(), 15);
+  Eigen::Matrix<double, 6, 1> bias;
+  bias << 2e-4, -1e-4, 3e-4, 0.05, -0.03, 0.08;
+  const RunErrors e = run(imu, ekf, bias, 0.02, 100, 11, o.lever_arm_b);
+  for (int c = 0; c < 6; ++c) {
+    SCOPED_TRACE(c);
+    const double sd = std::sqrt(e.sensor_P(c, c));
+    // Within 3σ of the filter's own covariance; the prior σ was 5e-4 rad/s and 0.1 m/s², and
+    // 120 s of GNSS in a turn make every bias observable: σ at least halved.
+    EXPECT_LT(std::abs(e.sensor_estimate[c] - bias[c]), 3 * sd);
+    EXPECT_LT(sd, 0.5 * (c < 3 ? 5e-4 : 0.1));
+  }
+  EXPECT_LT(e.position_m.norm(), 0.1);
+}
+
+TEST(NavLooselyCoupledEkf, LeverArmMakesYawObservableWhenSpinningOnTheSpot) {
+  // At rest, level, yawing at 0.2 rad/s: no horizontal specific force, so the yaw error is seen
+  // only through the lever arm, whose NED image rotates (and so separates from δr).
+  const EmulateResult imu = emulate(testing::make_trajectory(60, 100, [](double t) {
+    return std::pair{origin, Euler{0.0, 0.0, 0.2 * t}};
+  }));
+  NavState start = imu.reference[0];
+  start.q_nb = rotation_quaternion(-Eigen::Vector3d(0, 0, 3) * deg) * start.q_nb;
+  LooselyCoupledOptions o;
+  o.gyro_models = models("WN(sigma2=1e-8)", 100);
+  o.accel_models = models("WN(sigma2=1e-6)", 100);
+  o.position_sigma_m = Eigen::Vector3d::Constant(1);
+  o.velocity_sigma_m_s = Eigen::Vector3d::Constant(0.05);
+  o.attitude_sigma_rad = Eigen::Vector3d(0.1, 0.1, 5) * deg;
+  o.lever_arm_b = Eigen::Vector3d(1.5, 0, 0);
+  LooselyCoupledEkf ekf(start, o);
+  const RunErrors e =
+      run(imu, ekf, Eigen::Matrix<double, 6, 1>::Zero(), 0.01, 100, 3, o.lever_arm_b);
+  // σ_yaw ≈ σ_gnss/(|l|·√(updates/2)) ≈ 0.01/(1.5·5.5) rad ≈ 0.07°; 3σ as above. With the lever
+  // arm's sign wrong in H the yaw error grows instead.
+  EXPECT_LT(std::abs(e.attitude_rad.z()), 3 * std::sqrt(e.P(8, 8)));
+  EXPECT_LT(std::sqrt(e.P(8, 8)), 0.5 * deg);
+  EXPECT_LT(std::abs(e.attitude_rad.z()), 0.3 * deg);
+}
+
+TEST(NavLooselyCoupledEkf, RefusesModelsForTheWrongNumberOfAxes) {
+  LooselyCoupledOptions o;
+  o.gyro_models = models("WN(sigma2=1e-8)", 100);
+  o.gyro_models.pop_back();
+  EXPECT_THROW(LooselyCoupledEkf(NavState{}, o), InvalidArgument);
+  o.gyro_models = {};
+  o.accel_models = {process::Model::parse("WN")};  // no values
+  EXPECT_THROW(LooselyCoupledEkf(NavState{}, o), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace latent::nav
