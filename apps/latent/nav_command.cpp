@@ -4,7 +4,8 @@
 
 void register_nav_command(CLI::App& app) {
   auto* nav = app.add_subcommand(
-      "nav", "Navigation: emulate IMU signals along a reference trajectory (INS/GNSS to follow)");
+      "nav", "Navigation: IMU emulation along a reference trajectory, INS and INS/GNSS runs");
   nav->require_subcommand(1, 1);
   register_nav_emulate_command(*nav);
+  register_nav_run_command(*nav);
 }

@@ -580,8 +580,8 @@ TEST_F(CliContract, DashIsStandardOutput) {
   EXPECT_EQ(changed_names(before, snapshot(data_->path())), "");
 }
 
-// Issue 13: latent nav emulate, its bad trajectories and flags (same contract as the table above).
-TEST_F(CliContract, NavEmulateBadInputsGiveTheirExitCodeMessageAndNoFile) {
+// Issue 13: latent nav emulate and nav run, their bad files and flags (same contract as above).
+TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
   const std::string h = "t_s,x_N_m,x_E_m,x_D_m,roll_rad,pitch_rad,yaw_rad\n";
   write_text(*data_ / "traj.csv", h + "0,0,0,0,0,0,0\n0.01,0.1,0,0,0,0,0\n0.02,0.2,0,0,0,0,0\n");
   write_text(*data_ / "traj_back.csv",
@@ -619,6 +619,42 @@ TEST_F(CliContract, NavEmulateBadInputsGiveTheirExitCodeMessageAndNoFile) {
       {"13", "nav", 1, "A subcommand is required"},
   };
   for (const auto& c : cases) check(c);
+  // nav run: its IMU from nav emulate, and its bad inputs.
+  const auto emu =
+      run_cli("nav emulate --trajectory " + path("traj.csv") + " -o " + path("traj_imu.csv"),
+              scratch_->path());
+  ASSERT_EQ(emu.exit_code, 0) << emu.err;
+  write_text(*data_ / "gnss_late.csv", "t_s,x_N_m,x_E_m,x_D_m\n5,0,0,0\n6,0,0,0\n");
+  write_text(*data_ / "gnss_ok.csv", "t_s,x_N_m,x_E_m,x_D_m\n0.01,0.1,0,0\n");
+  write_text(*data_ / "imu_back.csv",
+             "time_s,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z\n0.02,0,0,0,0,0,-9.8\n"
+             "0.01,0,0,0,0,0,-9.8\n");
+  write_text(*data_ / "m2.txt", "gyro_x: WN(sigma2=1e-8)\ngyro_y: WN(sigma2=1e-8)\n");
+  const std::string run = "nav run --trajectory {traj.csv} --imu {traj_imu.csv} ";
+  const std::vector<Case> run_cases = {
+      {"13", run + "--gnss {gnss_late.csv} -o {new.csv}", 2, "GNSS: no fix inside the run"},
+      {"13", run + "--gnss {gnss_ok.csv} --gyro-model @{m2.txt} -o {new.csv}", 2,
+       "the wrong number of axes"},
+      {"13", run + "--gnss {gnss_ok.csv} --accel-model 'WN' -o {new.csv}", 2,
+       "every parameter needs a value"},
+      {"13", "nav run --trajectory {traj.csv} --imu {imu_back.csv} -o {new.csv}", 2,
+       "time 0.01 s does not increase"},
+      {"13", "nav run --trajectory {traj.csv} --imu {traj.csv} -o {new.csv}", 2,
+       "expected time_s, gyro_x"},
+      {"13", run + "--lever-arm 1,2 -o {new.csv}", 1, "expected x,y,z [m]"},
+      {"13", run + "-o {traj_imu.csv}", 2, "is the input file"},
+      {"13", run + "-o {new.csv} --errors {new.json}", 1, "expected a file name ending in .csv"},
+      {"13", run + "--gnss {gnss_ok.csv} --gnss-sigma 0 -o {new.csv}", 1,
+       "expected a finite number > 0 [m]"},
+      {"13", "nav run --imu {traj_imu.csv} -o {new.csv}", 1, "--trajectory is required"},
+  };
+  for (const auto& c : run_cases) check(c);
+  const auto ok = run_cli("nav run --trajectory " + path("traj.csv") + " --imu " +
+                              path("traj_imu.csv") + " --gnss " + path("gnss_ok.csv") + " -o -",
+                          scratch_->path());
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.out.substr(0, ok.out.find('\n')),
+            "t_s,x_N_m,x_E_m,x_D_m,roll_rad,pitch_rad,yaw_rad");
   // And the good file works, writing exactly its output.
   const auto r =
       run_cli("nav emulate --trajectory " + path("traj.csv") + " -o -", scratch_->path());

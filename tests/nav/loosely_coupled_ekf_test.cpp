@@ -6,6 +6,7 @@
 
 #include "latent/core/error.hpp"
 #include "latent/core/random.hpp"
+#include "latent/nav/ins_run.hpp"
 #include "latent/nav/loosely_coupled_ekf.hpp"
 #include "nav_test_util.hpp"
 
@@ -147,6 +148,40 @@ TEST(NavLooselyCoupledEkf, LeverArmMakesYawObservableWhenSpinningOnTheSpot) {
   EXPECT_LT(std::abs(e.attitude_rad.z()), 3 * std::sqrt(e.P(8, 8)));
   EXPECT_LT(std::sqrt(e.P(8, 8)), 0.5 * deg);
   EXPECT_LT(std::abs(e.attitude_rad.z()), 0.3 * deg);
+}
+
+TEST(NavInsRun, FollowsTheTruthWithGnssBetweenImuEpochsAndRefusesFixesOutsideTheRun) {
+  const EmulateResult emu = emulate(testing::turn_trajectory(30, 100, origin));
+  ImuSamples imu;
+  imu.time_s.assign(emu.time_s.begin() + 1, emu.time_s.end());
+  imu.gyro_rad_s.assign(emu.gyro_rad_s.begin() + 1, emu.gyro_rad_s.end());
+  imu.accel_m_s2.assign(emu.accel_m_s2.begin() + 1, emu.accel_m_s2.end());
+  // Exact fixes at t = k + 0.003 s (between IMU epochs): the run moves them to the nearest epoch
+  // with the estimated velocity (20 m/s · 3 ms = 6 cm if it did not).
+  const TrajectoryInterpolant truth(testing::turn_trajectory(30, 100, origin));
+  std::vector<GnssFix> gnss;
+  for (int k = 1; k < 30; ++k) gnss.push_back({k + 0.003, truth.position(k + 0.003)});
+  NavState start = emu.reference[0];
+  start.v_n += Eigen::Vector3d(0.2, 0, 0);  // an initial error the fixes must remove
+  InsRunOptions o;
+  o.filter.gyro_models = models("WN(sigma2=1e-8)", 100);
+  o.filter.accel_models = models("WN(sigma2=1e-6)", 100);
+  o.filter.velocity_sigma_m_s = Eigen::Vector3d::Constant(0.3);
+  o.gnss_sigma_m = 0.005;
+  const InsRunResult r = run_ins(start, imu, gnss, o);
+  ASSERT_EQ(r.status, Status::ok);
+  EXPECT_EQ(r.gnss_used, 29u);
+  ASSERT_EQ(r.epochs.size(), emu.time_s.size());
+  const NavState& end = r.epochs.back().state;
+  // The interpolation of the fix over 3 ms with the estimated velocity leaves ½·a·dt² = 1e-5 m
+  // (2 m/s² centripetal); GNSS σ 5 mm: the final error is a few mm, within 3σ of the filter.
+  const Eigen::Vector3d dr = geodetic_to_ned(end.position, emu.reference.back().position);
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(dr[k]), 3 * r.epochs.back().sigma[k]) << k;
+  EXPECT_LT(dr.norm(), 0.02);
+  EXPECT_THROW(run_ins(start, imu, {{100.0, origin}}, o), InvalidArgument);
+  ImuSamples late = imu;
+  late.time_s[0] = start.time_s;
+  EXPECT_THROW(run_ins(start, late, gnss, o), InvalidArgument);
 }
 
 TEST(NavLooselyCoupledEkf, RefusesModelsForTheWrongNumberOfAxes) {
