@@ -8,6 +8,7 @@
 #include "latent/core/random.hpp"
 #include "latent/nav/ins_run.hpp"
 #include "latent/nav/loosely_coupled_ekf.hpp"
+#include "latent/nav/monte_carlo.hpp"
 #include "nav_test_util.hpp"
 
 namespace latent::nav {
@@ -182,6 +183,42 @@ TEST(NavInsRun, FollowsTheTruthWithGnssBetweenImuEpochsAndRefusesFixesOutsideThe
   ImuSamples late = imu;
   late.time_s[0] = start.time_s;
   EXPECT_THROW(run_ins(start, late, gnss, o), InvalidArgument);
+}
+
+TEST(NavMonteCarlo, SameNumbersForAnyThreadCountAndBadOptionsRefused) {
+  const Trajectory tr = testing::turn_trajectory(20, 100, origin);
+  MonteCarloOptions o;
+  o.truth_gyro_models = models("RC(sigma2=1e-8)+WN(sigma2=1e-8)", 100);
+  o.truth_accel_models = models("RC(sigma2=1e-4)+WN(sigma2=1e-6)", 100);
+  o.filter.gyro_models = o.truth_gyro_models;
+  o.filter.accel_models = o.truth_accel_models;
+  o.filter.position_sigma_m = Eigen::Vector3d::Constant(0.1);
+  o.runs = 6;
+  o.outages = {{5.0, 10.0}};
+  o.threads = 1;
+  const MonteCarloResult a = monte_carlo(tr, {}, o);
+  o.threads = 3;
+  const MonteCarloResult b = monte_carlo(tr, {}, o);
+  ASSERT_EQ(a.status, Status::ok) << a.message;
+  ASSERT_EQ(a.epochs.size(), b.epochs.size());
+  ASSERT_EQ(a.epochs.size(), 21u);  // 0, 1, …, 20 s
+  for (std::size_t k = 0; k < a.epochs.size(); ++k) {
+    EXPECT_EQ(a.epochs[k].anees, b.epochs[k].anees) << k;
+    EXPECT_EQ(a.epochs[k].rms_position_m, b.epochs[k].rms_position_m) << k;
+  }
+  EXPECT_EQ(a.outages[0].rms_horizontal_m, b.outages[0].rms_horizontal_m);
+  EXPECT_TRUE(a.epochs[7].in_outage);
+  EXPECT_FALSE(a.epochs[11].in_outage);
+  o.outages = {{15.0, 25.0}};
+  EXPECT_THROW(monte_carlo(tr, {}, o), InvalidArgument);  // outage past the run
+  o.outages = {{8.0, 6.0}};
+  EXPECT_THROW(monte_carlo(tr, {}, o), InvalidArgument);
+  o.outages = {};
+  o.runs = 0;
+  EXPECT_THROW(monte_carlo(tr, {}, o), InvalidArgument);
+  o.runs = 2;
+  o.truth_gyro_models.pop_back();
+  EXPECT_THROW(monte_carlo(tr, {}, o), InvalidArgument);
 }
 
 TEST(NavLooselyCoupledEkf, RefusesModelsForTheWrongNumberOfAxes) {
