@@ -13,3 +13,4 @@ void register_nav_command(CLI::App& app);
 // Subcommands of `latent nav` (registered by register_nav_command).
 void register_nav_emulate_command(CLI::App& nav);
 void register_nav_run_command(CLI::App& nav);
+void register_nav_mc_command(CLI::App& nav);

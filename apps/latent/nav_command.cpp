@@ -4,8 +4,10 @@
 
 void register_nav_command(CLI::App& app) {
   auto* nav = app.add_subcommand(
-      "nav", "Navigation: IMU emulation along a reference trajectory, INS and INS/GNSS runs");
+      "nav",
+      "Navigation: IMU emulation along a reference trajectory, INS and INS/GNSS runs, Monte Carlo");
   nav->require_subcommand(1, 1);
   register_nav_emulate_command(*nav);
   register_nav_run_command(*nav);
+  register_nav_mc_command(*nav);
 }

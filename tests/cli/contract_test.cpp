@@ -649,6 +649,20 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
       {"13", "nav run --imu {traj_imu.csv} -o {new.csv}", 1, "--trajectory is required"},
   };
   for (const auto& c : run_cases) check(c);
+  const std::string mc = "nav mc --trajectory {traj.csv} --runs 2 ";
+  const std::vector<Case> mc_cases = {
+      {"13", mc + "--outage 0.01-5 -o {new.json}", 2,
+       "outage [0.01, 5] s, expected start ≤ end inside the run"},
+      {"13", mc + "--outage 0.02-0.01 -o {new.json}", 1, "expected START-END in seconds"},
+      {"13", mc + "--outage abc -o {new.json}", 1, "expected START-END in seconds"},
+      {"13", "nav mc --trajectory {traj.csv} --runs 0", 1, "expected an integer in [1, 100000]"},
+      {"13", mc + "--truth-gyro @{m2.txt} -o {new.json}", 2, "the wrong number of axes"},
+      {"13", mc + "-o {new.csv}", 1, "expected a file name ending in .json"},
+      {"13", mc + "--initial-sigma 1,2 -o {new.json}", 1, "position,velocity,attitude"},
+      {"13", mc + "--gnss-rate 0 -o {new.json}", 1, "expected a finite number > 0 [Hz]"},
+      {"13", "nav mc --trajectory {traj_back.csv} -o {new.json}", 2, "does not increase"},
+  };
+  for (const auto& c : mc_cases) check(c);
   const auto ok = run_cli("nav run --trajectory " + path("traj.csv") + " --imu " +
                               path("traj_imu.csv") + " --gnss " + path("gnss_ok.csv") + " -o -",
                           scratch_->path());

@@ -1,0 +1,228 @@
+// latent nav mc --trajectory T --truth-gyro M --truth-accel M --gyro-model M --accel-model M
+// --runs N --gnss-rate HZ --gnss-sigma M --outage A-B --seed S [-o summary.json]
+// [--epochs epochs.csv]: the Monte Carlo of the validation protocol (docs/navigation.md).
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "latent/core/error.hpp"
+#include "latent/io/csv.hpp"
+#include "latent/nav/monte_carlo.hpp"
+#include "latent/nav/trajectory.hpp"
+#include "model_arg.hpp"
+#include "nav_common.hpp"
+#include "text_table.hpp"
+
+namespace latent::cli {
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+struct NavMcArgs {
+  std::string trajectory, origin, truth_gyro, truth_accel, gyro_model, accel_model, lever_arm;
+  std::string initial_sigma = "0.1,0.05,0.1";
+  std::vector<std::string> outages;
+  double imu_rate_hz = 0.0, model_rate_hz = 0.0, gnss_rate_hz = 1.0, gnss_sigma_m = 0.02;
+  double report_every_s = 1.0;
+  std::int64_t runs = 200;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string output, epochs;
+};
+
+std::pair<double, double> parse_outage(const std::string& text) {
+  const auto dash = text.find('-', 1);
+  double a = NAN, b = NAN;
+  if (dash != std::string::npos) {
+    try {
+      std::size_t ua = 0, ub = 0;
+      a = std::stod(text.substr(0, dash), &ua);
+      b = std::stod(text.substr(dash + 1), &ub);
+      if (ua != dash || ub != text.size() - dash - 1) a = NAN;
+    } catch (const std::exception&) {
+      a = NAN;
+    }
+  }
+  if (!(std::isfinite(a) && std::isfinite(b) && a <= b))
+    throw UsageError("--outage '" + text +
+                     "': expected START-END in seconds with START ≤ END, "
+                     "e.g. 60-90");
+  return {a, b};
+}
+
+void run(const NavMcArgs& a) {
+  if (!a.output.empty() && a.output != "-" &&
+      std::filesystem::path(a.output).extension() != ".json")
+    throw UsageError("-o " + a.output + ": expected a file name ending in .json, or -");
+  if (!a.epochs.empty() && a.epochs != "-" && std::filesystem::path(a.epochs).extension() != ".csv")
+    throw UsageError("--epochs " + a.epochs + ": expected a file name ending in .csv, or -");
+  nav::TrajectoryReadOptions read;
+  if (!a.origin.empty()) {
+    const Eigen::Vector3d o = three_numbers("--origin", a.origin, "lat,lon,h [deg,deg,m]");
+    if (!(std::abs(o.x()) < 90)) throw UsageError("--origin: latitude outside (−90°, 90°)");
+    read.origin = nav::Geodetic{o.x() * deg, o.y() * deg, o.z()};
+  }
+  nav::MonteCarloOptions o;
+  for (const auto& text : a.outages) o.outages.push_back(parse_outage(text));
+  const Eigen::Vector3d sig =
+      three_numbers("--initial-sigma", a.initial_sigma, "position,velocity,attitude [m,m/s,deg]");
+  if ((sig.array() < 0).any()) throw UsageError("--initial-sigma: expected values ≥ 0");
+  o.filter.position_sigma_m = Eigen::Vector3d::Constant(sig[0]);
+  o.filter.velocity_sigma_m_s = Eigen::Vector3d::Constant(sig[1]);
+  o.filter.attitude_sigma_rad = Eigen::Vector3d::Constant(sig[2] * deg);
+  if (!a.lever_arm.empty())
+    o.filter.lever_arm_b = three_numbers("--lever-arm", a.lever_arm, "x,y,z [m] in the body frame");
+  if (validate_only()) return;
+  std::vector<std::string> inputs = {a.trajectory};
+  for (const auto* m : {&a.truth_gyro, &a.truth_accel, &a.gyro_model, &a.accel_model})
+    for (const auto& f : model_arg_files(*m)) inputs.push_back(f);
+  check_output_paths({{"-o", a.output}, {"--epochs", a.epochs}}, inputs);
+  require_input_file(a.trajectory, "--trajectory");
+
+  const nav::Trajectory tr = nav::read_trajectory(a.trajectory, read);
+  const double span = tr.time_s.back() - tr.time_s.front();
+  const double imu_rate =
+      a.imu_rate_hz > 0 ? a.imu_rate_hz : static_cast<double>(tr.size() - 1) / span;
+  const double model_rate = a.model_rate_hz > 0 ? a.model_rate_hz : imu_rate;
+  o.truth_gyro_models = axis_models("--truth-gyro", a.truth_gyro, model_rate);
+  o.truth_accel_models = axis_models("--truth-accel", a.truth_accel, model_rate);
+  o.filter.gyro_models = axis_models("--gyro-model", a.gyro_model, model_rate);
+  o.filter.accel_models = axis_models("--accel-model", a.accel_model, model_rate);
+  o.runs = static_cast<int>(a.runs);
+  o.gnss_rate_hz = a.gnss_rate_hz;
+  o.gnss_sigma_m = a.gnss_sigma_m;
+  o.seed = a.seed;
+  o.report_every_s = a.report_every_s;
+  o.threads = a.threads;
+  const nav::MonteCarloResult r = nav::monte_carlo(tr, {.imu_rate_hz = a.imu_rate_hz}, o);
+
+  nlohmann::json j;
+  j["runs"] = r.runs;
+  j["seed"] = a.seed;
+  j["status"] = std::string(to_string(r.status));
+  j["message"] = r.message;
+  j["seconds"] = r.seconds;
+  j["anees_band"] = {r.anees_band_lo, r.anees_band_hi};
+  j["fraction_of_epochs_in_band"] = r.fraction_inside;
+  j["fraction_of_outage_epochs_in_band"] = r.fraction_inside_outage;
+  j["coverage_band"] = {r.coverage_band_lo, r.coverage_band_hi};
+  nlohmann::json outs = nlohmann::json::array();
+  for (const auto& d : r.outages)
+    outs.push_back({{"start_s", d.start_s},
+                    {"end_s", d.end_s},
+                    {"rms_horizontal_m", d.rms_horizontal_m},
+                    {"mean_sigma_horizontal_m", d.mean_sigma_horizontal_m}});
+  j["outages"] = outs;
+  const auto csv = [&] {
+    io::Table t;
+    t.time.name = "t_s";
+    t.time.unit = "s";
+    std::vector<std::vector<double>> c(14);
+    for (const auto& e : r.epochs) {
+      t.time.values.push_back(e.time_s);
+      const double v[14] = {e.in_outage ? 1.0 : 0.0, e.anees,
+                            e.rms_position_m.x(),    e.rms_position_m.y(),
+                            e.rms_position_m.z(),    e.rms_velocity_m_s.x(),
+                            e.rms_velocity_m_s.y(),  e.rms_velocity_m_s.z(),
+                            e.rms_attitude_rad.x(),  e.rms_attitude_rad.y(),
+                            e.rms_attitude_rad.z(),  e.coverage_position,
+                            e.coverage_velocity,     e.coverage_attitude};
+      for (int k = 0; k < 14; ++k) c[static_cast<std::size_t>(k)].push_back(v[k]);
+    }
+    const char* names[14] = {"in_outage",
+                             "anees",
+                             "rms_N",
+                             "rms_E",
+                             "rms_D",
+                             "rms_vN",
+                             "rms_vE",
+                             "rms_vD",
+                             "rms_psiN",
+                             "rms_psiE",
+                             "rms_psiD",
+                             "coverage_position",
+                             "coverage_velocity",
+                             "coverage_attitude"};
+    const char* units[14] = {"",    "",    "m",   "m",   "m", "m/s", "m/s",
+                             "m/s", "rad", "rad", "rad", "",  "",    ""};
+    for (int k = 0; k < 14; ++k)
+      t.add_column(names[k], std::move(c[static_cast<std::size_t>(k)]), units[k]);
+    return t;
+  };
+  if (r.status != Status::ok) throw EstimationFailed(r.message);
+  if (!a.output.empty()) write_output(a.output, j.dump(2) + "\n");
+  if (!a.epochs.empty()) io::write_csv(a.epochs, csv());
+  if (a.output != "-" && a.epochs != "-") {
+    fmt::print(
+        "{} runs of {} s ({} s, seed {}): ANEES in its 95 % band [{}, {}] at {} % of the "
+        "epochs ({} % of the outage epochs)\n",
+        r.runs, num(span, 6), num(r.seconds, 3), a.seed, num(r.anees_band_lo, 4),
+        num(r.anees_band_hi, 4), num(100 * r.fraction_inside, 3),
+        num(100 * r.fraction_inside_outage, 3));
+    for (const auto& d : r.outages)
+      fmt::print("outage {}–{} s: horizontal drift {} m RMS over the runs, filter σ {} m\n",
+                 num(d.start_s, 6), num(d.end_s, 6), num(d.rms_horizontal_m, 4),
+                 num(d.mean_sigma_horizontal_m, 4));
+  }
+}
+
+}  // namespace
+}  // namespace latent::cli
+
+void register_nav_mc_command(CLI::App& nav) {
+  using namespace latent::cli;
+  auto* cmd = nav.add_subcommand(
+      "mc",
+      "Monte Carlo of the validation protocol: emulated IMU + errors from a truth model, GNSS "
+      "with outages, the EKF with the filter model under test; NEES, RMS, coverage, drift");
+  auto a = std::make_shared<NavMcArgs>();
+  cmd->add_option("--trajectory", a->trajectory, "Reference trajectory (as for nav emulate)")
+      ->required()
+      ->check(file_name());
+  cmd->add_option("--origin", a->origin, "Origin of a NED trajectory: lat,lon,h [deg,deg,m]");
+  cmd->add_option("--imu-rate", a->imu_rate_hz, "IMU rate [Hz]; default the trajectory's")
+      ->check(positive_finite("Hz"));
+  cmd->add_option("--truth-gyro", a->truth_gyro,
+                  "Truth gyro error model [rad/s]: text or @FILE, 1 model or 3 (x, y, z)");
+  cmd->add_option("--truth-accel", a->truth_accel, "Truth accelerometer error model [m/s²]");
+  cmd->add_option("--gyro-model", a->gyro_model, "Filter gyro error model [rad/s]");
+  cmd->add_option("--accel-model", a->accel_model, "Filter accelerometer error model [m/s²]");
+  cmd->add_option("--model-rate", a->model_rate_hz,
+                  "Rate [Hz] of the models' per-sample parameters; default the IMU rate")
+      ->check(positive_finite("Hz"));
+  cmd->add_option("--runs", a->runs, "Monte Carlo runs")
+      ->check(integer_in(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--gnss-rate", a->gnss_rate_hz, "GNSS fix rate [Hz]")
+      ->check(positive_finite("Hz"))
+      ->capture_default_str();
+  cmd->add_option("--gnss-sigma", a->gnss_sigma_m, "1σ per NED component of a fix [m]")
+      ->check(positive_finite("m"))
+      ->capture_default_str();
+  cmd->add_option("--outage", a->outages, "GNSS outage START-END [s] (repeatable), e.g. 60-90");
+  cmd->add_option("--lever-arm", a->lever_arm, "IMU → antenna in the body frame: x,y,z [m]");
+  cmd->add_option("--initial-sigma", a->initial_sigma,
+                  "Initial 1σ: position,velocity,attitude [m,m/s,deg]; errors drawn from it")
+      ->capture_default_str();
+  cmd->add_option("--report-every", a->report_every_s, "Statistics every … [s]")
+      ->check(positive_finite("s"))
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Master seed, 0 … 2^64−1 (same seed → same numbers)")
+      ->check(uint64_text())
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Threads (0 = all cores); results do not depend on it")
+      ->check(integer_in(0, 1024))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", a->output, "Summary JSON, atomically; - for standard output")
+      ->check(file_name());
+  cmd->add_option("--epochs", a->epochs, "Per-epoch statistics CSV (with units)")
+      ->check(file_name());
+  cmd->callback([a] { run(*a); });
+}
