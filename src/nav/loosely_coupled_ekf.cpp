@@ -75,6 +75,7 @@ void LooselyCoupledEkf::predict(const ImuIncrement& raw) {
   imu.dv_b -= e.tail<3>() * raw.dt_s;
   const NavState s = mech_.state();
   mech_.step(imu);  // validates dt and the increments
+  omega_ib_b_ = imu.dtheta_b / imu.dt_s;
 
   const double dt = imu.dt_s;
   const Eigen::Matrix3d C = s.q_nb.toRotationMatrix();
@@ -125,8 +126,26 @@ statespace::UpdateInfo LooselyCoupledEkf::update_position(const Geodetic& antenn
   H.block<3, 3>(0, 0).setIdentity();
   H.block<3, 3>(0, 6) = skew(l_n);
   const statespace::UpdateInfo info = kf_.update(z, H, R_ned_m2);
-  if (info.status != Status::ok) return info;
-  // Feedback: true = estimated − error; C_nb = exp([ψ]×) Ĉ_nb.
+  if (info.status == Status::ok) feed_back();
+  return info;
+}
+
+statespace::UpdateInfo LooselyCoupledEkf::update_velocity(const Eigen::Vector3d& v_antenna_n,
+                                                          const Eigen::Matrix3d& R_ned_m2_s2) {
+  const NavState& s = mech_.state();
+  const Eigen::Vector3d rot_n = s.q_nb.toRotationMatrix() * omega_ib_b_.cross(lever_arm_b_);
+  const Eigen::Vector3d z = s.v_n + rot_n - v_antenna_n;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> H = Eigen::MatrixXd::Zero(3, state_dim());
+  H.block<3, 3>(0, 3).setIdentity();
+  H.block<3, 3>(0, 6) = skew(rot_n);
+  const statespace::UpdateInfo info = kf_.update(z, H, R_ned_m2_s2);
+  if (info.status == Status::ok) feed_back();
+  return info;
+}
+
+void LooselyCoupledEkf::feed_back() {
+  // True = estimated − error; C_nb = exp([ψ]×) Ĉ_nb.
+  const NavState s = mech_.state();
   const Eigen::VectorXd& x = kf_.x();
   NavState c = s;
   c.position = ned_to_geodetic(-x.segment<3>(0), s.position);
@@ -134,7 +153,6 @@ statespace::UpdateInfo LooselyCoupledEkf::update_position(const Geodetic& antenn
   c.q_nb = (rotation_quaternion(x.segment<3>(6)) * s.q_nb).normalized();
   mech_.set_state(c);
   kf_.x().head(nav_states).setZero();
-  return info;
 }
 
 }  // namespace latent::nav

@@ -151,6 +151,45 @@ TEST(NavLooselyCoupledEkf, LeverArmMakesYawObservableWhenSpinningOnTheSpot) {
   EXPECT_LT(std::abs(e.attitude_rad.z()), 0.3 * deg);
 }
 
+TEST(NavLooselyCoupledEkf, VelocityUpdatesCarryTheLeverArmRotation) {
+  // Spinning on the spot at 0.2 rad/s with a 1.5 m lever arm: the antenna moves at 0.3 m/s while
+  // the IMU is still. Position and velocity fixes at 1 Hz; a filter that forgot ω × l in the
+  // velocity measurement would pull the IMU velocity towards 0.3 m/s.
+  const EmulateResult imu = emulate(testing::make_trajectory(60, 100, [](double t) {
+    return std::pair{origin, Euler{0.0, 0.0, 0.2 * t}};
+  }));
+  NavState start = imu.reference[0];
+  start.v_n += Eigen::Vector3d(0.2, -0.1, 0.05);
+  LooselyCoupledOptions o;
+  o.gyro_models = models("WN(sigma2=1e-8)", 100);
+  o.accel_models = models("WN(sigma2=1e-6)", 100);
+  o.position_sigma_m = Eigen::Vector3d::Constant(0.1);
+  o.velocity_sigma_m_s = Eigen::Vector3d::Constant(0.3);
+  o.attitude_sigma_rad = Eigen::Vector3d(0.1, 0.1, 1) * deg;
+  o.lever_arm_b = Eigen::Vector3d(1.5, 0, 0);
+  LooselyCoupledEkf ekf(start, o);
+  Rng rng(5);
+  const double sp = 0.01, sv = 0.005;
+  for (std::size_t i = 1; i < imu.time_s.size(); ++i) {
+    ekf.predict(imu.increment(i));
+    if (i % 100 != 0) continue;
+    const NavState& t = imu.reference[i];
+    const Eigen::Matrix3d C = t.q_nb.toRotationMatrix();
+    const Eigen::Vector3d np(rng.normal(), rng.normal(), rng.normal());
+    const Eigen::Vector3d nv(rng.normal(), rng.normal(), rng.normal());
+    ASSERT_EQ(ekf.update_position(ned_to_geodetic(C * o.lever_arm_b + sp * np, t.position),
+                                  Eigen::Matrix3d::Identity() * sp * sp)
+                  .status,
+              Status::ok);
+    const Eigen::Vector3d v_ant = t.v_n + C * imu.gyro_rad_s[i].cross(o.lever_arm_b) + sv * nv;
+    ASSERT_EQ(ekf.update_velocity(v_ant, Eigen::Matrix3d::Identity() * sv * sv).status, Status::ok);
+  }
+  const Eigen::Vector3d dv = ekf.state().v_n - imu.reference.back().v_n;
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(dv[k]), 3 * std::sqrt(ekf.P()(3 + k, 3 + k))) << k;
+  // σ_v of a fix is 5 mm/s; between fixes the velocity drifts by the accelerometer noise only.
+  EXPECT_LT(dv.norm(), 0.01);
+}
+
 TEST(NavInsRun, FollowsTheTruthWithGnssBetweenImuEpochsAndRefusesFixesOutsideTheRun) {
   const EmulateResult emu = emulate(testing::turn_trajectory(30, 100, origin));
   ImuSamples imu;

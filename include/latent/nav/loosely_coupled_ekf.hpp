@@ -48,6 +48,11 @@ class LooselyCoupledEkf {
   void predict(const ImuIncrement& raw);
   // GNSS antenna position with its NED covariance [m²]: Joseph update, feedback, reset.
   statespace::UpdateInfo update_position(const Geodetic& antenna, const Eigen::Matrix3d& R_ned_m2);
+  // GNSS antenna velocity (NED) with its covariance [m²/s²]: z = predicted − measured =
+  // δv + [(C_nb(ω_ib^b × l^b))×] ψ + v, with ω_ib^b the last corrected gyro rate (the gyro-error
+  // and Earth-rate lever-arm terms, O(|e_g|·|l|) and O(Ω·|l|) = 1e-4 m/s per m, are dropped).
+  statespace::UpdateInfo update_velocity(const Eigen::Vector3d& v_antenna_n,
+                                         const Eigen::Matrix3d& R_ned_m2_s2);
 
   const NavState& state() const { return mech_.state(); }
   const Eigen::MatrixXd& P() const { return kf_.P(); }
@@ -61,12 +66,16 @@ class LooselyCoupledEkf {
   Mechanisation mech_;
   statespace::KalmanFilter<Eigen::Dynamic, 3> kf_;
   Eigen::Vector3d lever_arm_b_;
-  Eigen::Index ns_ = 0;             // sensor states
+  Eigen::Vector3d omega_ib_b_ = Eigen::Vector3d::Zero();  // last corrected gyro rate [rad/s]
+  Eigen::Index ns_ = 0;                                   // sensor states
   Eigen::MatrixXd M_;               // 6 × ns: sensor states → channel errors
   Eigen::MatrixXd F_ss_;            // ns × ns
   Eigen::MatrixXd G_;               // (9+ns) × q, nav rows rewritten each step
   Eigen::MatrixXd G_sensor_white_;  // 6 × q: the channels' white noise columns
   Eigen::MatrixXd Qc_;              // q × q
+
+  // After an update: δr, δv, ψ into the mechanisation, then reset.
+  void feed_back();
 };
 
 }  // namespace latent::nav
