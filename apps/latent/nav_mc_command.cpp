@@ -28,6 +28,7 @@ constexpr double deg = std::numbers::pi / 180.0;
 struct NavMcArgs {
   std::string trajectory, origin, truth_gyro, truth_accel, gyro_model, accel_model, lever_arm;
   std::string initial_sigma = "0.1,0.05,0.1";
+  std::string noise_recording, noise_units = "rad/s,m/s²";
   std::vector<std::string> outages;
   double imu_rate_hz = 0.0, model_rate_hz = 0.0, gnss_rate_hz = 1.0, gnss_sigma_m = 0.02;
   double report_every_s = 1.0;
@@ -57,6 +58,23 @@ std::pair<double, double> parse_outage(const std::string& text) {
   return {a, b};
 }
 
+// Scale of a gyro or accelerometer unit to rad/s or m/s²; UsageError otherwise.
+double unit_scale(const std::string& unit, bool gyro) {
+  constexpr double g0 = 9.80665;  // standard gravity [m/s²] (the unit "g")
+  if (gyro) {
+    if (unit == "rad/s") return 1.0;
+    if (unit == "deg/s") return deg;
+    if (unit == "deg/h") return deg / 3600.0;
+  } else {
+    if (unit == "m/s²" || unit == "m/s^2" || unit == "m/s2") return 1.0;
+    if (unit == "g") return g0;
+    if (unit == "mg") return 1e-3 * g0;
+  }
+  throw UsageError("--noise-units: '" + unit + "' is not " +
+                   (gyro ? "a gyro" : "an accelerometer") + " unit; expected " +
+                   (gyro ? "rad/s, deg/s or deg/h" : "m/s², g or mg"));
+}
+
 void run(const NavMcArgs& a) {
   if (!a.output.empty() && a.output != "-" &&
       std::filesystem::path(a.output).extension() != ".json")
@@ -79,12 +97,30 @@ void run(const NavMcArgs& a) {
   o.filter.attitude_sigma_rad = Eigen::Vector3d::Constant(sig[2] * deg);
   if (!a.lever_arm.empty())
     o.filter.lever_arm_b = three_numbers("--lever-arm", a.lever_arm, "x,y,z [m] in the body frame");
+  const auto units = split_list(a.noise_units);
+  if (units.size() != 2)
+    throw UsageError("--noise-units '" + a.noise_units +
+                     "': expected GYRO,ACCEL units, e.g. deg/s,g");
+  const double gyro_scale = unit_scale(units[0], true), accel_scale = unit_scale(units[1], false);
   if (validate_only()) return;
   std::vector<std::string> inputs = {a.trajectory};
+  if (!a.noise_recording.empty()) inputs.push_back(a.noise_recording);
   for (const auto* m : {&a.truth_gyro, &a.truth_accel, &a.gyro_model, &a.accel_model})
     for (const auto& f : model_arg_files(*m)) inputs.push_back(f);
   check_output_paths({{"-o", a.output}, {"--epochs", a.epochs}}, inputs);
   require_input_file(a.trajectory, "--trajectory");
+  if (!a.noise_recording.empty()) {
+    require_input_file(a.noise_recording, "--noise-recording");
+    io::CsvOptions csv;
+    csv.columns = "gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z";
+    csv.require_finite = true;
+    const io::Table t = io::read_table(a.noise_recording, csv);
+    for (std::size_t c = 0; c < 6; ++c) {
+      std::vector<double> v = t.columns[c].values;
+      for (double& x : v) x *= c < 3 ? gyro_scale : accel_scale;
+      o.noise_recording.push_back(std::move(v));
+    }
+  }
 
   const nav::Trajectory tr = nav::read_trajectory(a.trajectory, read);
   const double span = tr.time_s.back() - tr.time_s.front();
@@ -207,6 +243,14 @@ void register_nav_mc_command(CLI::App& nav) {
       ->check(positive_finite("m"))
       ->capture_default_str();
   cmd->add_option("--outage", a->outages, "GNSS outage START-END [s] (repeatable), e.g. 60-90");
+  cmd->add_option(
+         "--noise-recording", a->noise_recording,
+         "Static recording (columns gyro_x..z, accel_x..z, at the IMU rate): each run adds "
+         "a random window of it, mean removed")
+      ->check(file_name());
+  cmd->add_option("--noise-units", a->noise_units,
+                  "Units of the recording: GYRO,ACCEL (rad/s|deg/s|deg/h, m/s²|g|mg)")
+      ->capture_default_str();
   cmd->add_option("--lever-arm", a->lever_arm, "IMU → antenna in the body frame: x,y,z [m]");
   cmd->add_option("--initial-sigma", a->initial_sigma,
                   "Initial 1σ: position,velocity,attitude [m,m/s,deg]; errors drawn from it")

@@ -61,6 +61,20 @@ MonteCarloResult monte_carlo(const Trajectory& trajectory, const EmulateOptions&
           "monte_carlo: outage [{}, {}] s, expected start ≤ end inside the run [{}, {}] s", a, b,
           t0, t1));
   const double rate = static_cast<double>(n - 1) / (t1 - t0);
+  const auto& rec = o.noise_recording;
+  if (!rec.empty()) {
+    if (rec.size() != 6)
+      throw InvalidArgument(
+          fmt::format("monte_carlo: noise recording with {} column(s), expected 6 (gyro x, y, z, "
+                      "accel x, y, z)",
+                      rec.size()));
+    for (const auto& c : rec)
+      if (c.size() != rec[0].size() || c.size() < n - 1)
+        throw InvalidArgument(fmt::format(
+            "monte_carlo: noise recording columns of {} and {} samples; each run needs {} "
+            "(equal lengths expected)",
+            rec[0].size(), c.size(), n - 1));
+  }
   const auto step_of = [&](double seconds) {
     return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(seconds * rate)));
   };
@@ -104,6 +118,18 @@ MonteCarloResult monte_carlo(const Trajectory& trajectory, const EmulateOptions&
         const bool has = c < 3 ? gyro_truth : accel_truth;
         const std::uint64_t s = rng();  // drawn for every channel: streams do not shift
         if (has) truth[gyro_truth ? c : c - 3].simulate(s, err[c]);
+      }
+      if (!rec.empty()) {
+        // Window [w, w + n − 1) of the recording for samples 1 … n − 1, its mean removed.
+        const std::size_t span = rec[0].size() - (n - 1);
+        const auto w =
+            std::min(span, static_cast<std::size_t>(rng.uniform() * static_cast<double>(span + 1)));
+        for (std::size_t c = 0; c < 6; ++c) {
+          double mean = 0;
+          for (std::size_t i = 1; i < n; ++i) mean += rec[c][w + i - 1];
+          mean /= static_cast<double>(n - 1);
+          for (std::size_t i = 1; i < n; ++i) err[c][i] += rec[c][w + i - 1] - mean;
+        }
       }
       NavState start = emu.reference[0];
       if (o.draw_initial_errors) {

@@ -661,6 +661,10 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
       {"13", mc + "--initial-sigma 1,2 -o {new.json}", 1, "position,velocity,attitude"},
       {"13", mc + "--gnss-rate 0 -o {new.json}", 1, "expected a finite number > 0 [Hz]"},
       {"13", "nav mc --trajectory {traj_back.csv} -o {new.json}", 2, "does not increase"},
+      {"13", mc + "--noise-recording {w.csv} --noise-units deg/s,furlong -o {new.json}", 1,
+       "'furlong' is not an accelerometer unit"},
+      {"13", mc + "--noise-recording {nosuch.csv} -o {new.json}", 2, "No such file or directory"},
+      {"13", mc + "--noise-recording {w.csv} -o {new.json}", 2, "gyro_x"},
   };
   for (const auto& c : mc_cases) check(c);
   const auto ok = run_cli("nav run --trajectory " + path("traj.csv") + " --imu " +

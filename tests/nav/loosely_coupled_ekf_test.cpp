@@ -258,6 +258,33 @@ TEST(NavMonteCarlo, SameNumbersForAnyThreadCountAndBadOptionsRefused) {
   o.runs = 2;
   o.truth_gyro_models.pop_back();
   EXPECT_THROW(monte_carlo(tr, {}, o), InvalidArgument);
+  o.truth_gyro_models = {};
+  o.noise_recording.assign(5, std::vector<double>(3000, 0.0));  // 5 columns
+  EXPECT_THROW(monte_carlo(tr, {}, o), InvalidArgument);
+  o.noise_recording.assign(6, std::vector<double>(1000, 0.0));  // shorter than the 2000 samples
+  EXPECT_THROW(monte_carlo(tr, {}, o), InvalidArgument);
+}
+
+TEST(NavMonteCarlo, NoiseRecordingWindowsHaveTheirMeanRemoved) {
+  // A recording that is a pure offset (1e-3 rad/s, 0.1 m/s²) with a slow ramp: with each window's
+  // mean removed only the ramp's ±0.5e-4 (rad/s, m/s²) remains, far below what a 0.1 m/s² bias
+  // would do in the 5 s outage (½·0.1·5² = 1.25 m).
+  const Trajectory tr = testing::turn_trajectory(20, 100, origin);
+  MonteCarloOptions o;
+  o.filter.gyro_models = models("WN(sigma2=1e-8)", 100);
+  o.filter.accel_models = models("WN(sigma2=1e-6)", 100);
+  o.runs = 4;
+  o.outages = {{10.0, 15.0}};
+  o.draw_initial_errors = false;
+  std::vector<double> g(5000), f(5000);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g[i] = 1e-3 + 1e-8 * static_cast<double>(i);
+    f[i] = 0.1 + 1e-8 * static_cast<double>(i);
+  }
+  o.noise_recording = {g, g, g, f, f, f};
+  const MonteCarloResult r = monte_carlo(tr, {}, o);
+  ASSERT_EQ(r.status, Status::ok) << r.message;
+  EXPECT_LT(r.outages[0].rms_horizontal_m, 0.05);
 }
 
 TEST(NavLooselyCoupledEkf, RefusesModelsForTheWrongNumberOfAxes) {

@@ -22,6 +22,11 @@ struct MonteCarloOptions {
   // rad/s and m/s²); empty = that sensor is perfect.
   std::vector<process::Model> truth_gyro_models;
   std::vector<process::Model> truth_accel_models;
+  // Real sensor noise instead of (or on top of) the truth models: a static recording at the IMU
+  // rate, six columns gyro x, y, z [rad/s] and accel x, y, z [m/s²]. Each run adds a window at a
+  // random start (from its own stream), each column's window mean removed (the course protocol).
+  // Empty = none; otherwise six columns of equal length ≥ the run's sample count.
+  std::vector<std::vector<double>> noise_recording;
   // The filter under test (its models, P0, lever arm; the lever arm also places the simulated
   // antenna).
   LooselyCoupledOptions filter;
