@@ -28,6 +28,7 @@ int run_command_line(int argc, const char* const* argv) {
   register_fit_command(app);
   register_select_command(app);
   register_kf_command(app);
+  register_nav_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

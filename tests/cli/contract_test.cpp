@@ -642,5 +642,108 @@ TEST_F(CliContract, DashIsStandardOutput) {
   EXPECT_EQ(changed_names(before, snapshot(data_->path())), "");
 }
 
+// Issue 13: latent nav emulate and nav run, their bad files and flags (same contract as above).
+TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
+  const std::string h = "t_s,x_N_m,x_E_m,x_D_m,roll_rad,pitch_rad,yaw_rad\n";
+  write_text(*data_ / "traj.csv", h + "0,0,0,0,0,0,0\n0.01,0.1,0,0,0,0,0\n0.02,0.2,0,0,0,0,0\n");
+  write_text(*data_ / "traj_back.csv",
+             h + "0,0,0,0,0,0,0\n0.02,0.1,0,0,0,0,0\n0.01,0.2,0,0,0,0,0\n");
+  write_text(*data_ / "traj_up.csv",
+             h + "0,0,0,0,0,0,0\n0.01,0.1,0,0,0,1.5707963267948966,0\n0.02,0.2,0,0,0,0,0\n");
+  write_text(*data_ / "traj_two.csv", h + "0,0,0,0,0,0,0\n0.01,0.1,0,0,0,0,0\n");
+  write_text(*data_ / "traj_ell.csv",
+             "t_s,lat_rad,lon_rad,alt_m,roll_rad,pitch_rad,yaw_rad\n0,0.8,0.1,500,0,0,0\n"
+             "0.01,0.8,0.1,500,0,0,0\n0.02,0.8,0.1,500,0,0,0\n");
+  const std::vector<Case> cases = {
+      {"13", "nav emulate --trajectory {traj_back.csv} -o {new.csv}", 2,
+       "line 4: time 0.01 s does not increase"},
+      {"13", "nav emulate --trajectory {traj_up.csv} -o {new.csv}", 2,
+       "line 3: pitch 1.5707963267948966 rad (90°) is at ±90°"},
+      {"13", "nav emulate --trajectory {traj_two.csv} -o {new.csv}", 2,
+       "2 epoch(s), expected at least 3"},
+      {"13", "nav emulate --trajectory {w.csv} -o {new.csv}", 2, "expected t_s, x_N_m"},
+      {"13", "nav emulate --trajectory {traj_ell.csv} --origin 46,6,500 -o {new.csv}", 2,
+       "applies to NED files only"},
+      {"13", "nav emulate --trajectory {nosuch.csv} -o {new.csv}", 2, "No such file or directory"},
+      {"13", "nav emulate --trajectory {adir} -o {new.csv}", 2, "is a directory"},
+      {"13", "nav emulate --trajectory {traj.csv} -o {traj.csv}", 2, "is the input file"},
+      {"13", "nav emulate --trajectory {traj.csv} -o {new.json}", 1,
+       "expected a file name ending in .csv"},
+      {"13", "nav emulate --trajectory {traj.csv} --imu-rate 0 -o {new.csv}", 1,
+       "expected a finite number > 0 [Hz]"},
+      {"13", "nav emulate --trajectory {traj.csv} --imu-rate 1 -o {new.csv}", 2,
+       "expected at least 3"},
+      {"13", "nav emulate --trajectory {traj.csv} --origin 46,6 -o {new.csv}", 1, "2 value(s)"},
+      {"13", "nav emulate --trajectory {traj.csv} --origin 95,6,0 -o {new.csv}", 1, "latitude 95°"},
+      {"13", "nav emulate --trajectory {traj.csv} --origin 46,abc,0 -o {new.csv}", 1,
+       "'abc' is not a finite number"},
+      {"13", "nav emulate --trajectory {traj.csv}", 1, "--output is required"},
+      {"13", "nav", 1, "A subcommand is required"},
+  };
+  for (const auto& c : cases) check(c);
+  // nav run: its IMU from nav emulate, and its bad inputs.
+  const auto emu =
+      run_cli("nav emulate --trajectory " + path("traj.csv") + " -o " + path("traj_imu.csv"),
+              scratch_->path());
+  ASSERT_EQ(emu.exit_code, 0) << emu.err;
+  write_text(*data_ / "gnss_late.csv", "t_s,x_N_m,x_E_m,x_D_m\n5,0,0,0\n6,0,0,0\n");
+  write_text(*data_ / "gnss_ok.csv", "t_s,x_N_m,x_E_m,x_D_m\n0.01,0.1,0,0\n");
+  write_text(*data_ / "imu_back.csv",
+             "time_s,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z\n0.02,0,0,0,0,0,-9.8\n"
+             "0.01,0,0,0,0,0,-9.8\n");
+  write_text(*data_ / "m2.txt", "gyro_x: WN(sigma2=1e-8)\ngyro_y: WN(sigma2=1e-8)\n");
+  const std::string run = "nav run --trajectory {traj.csv} --imu {traj_imu.csv} ";
+  const std::vector<Case> run_cases = {
+      {"13", run + "--gnss {gnss_late.csv} -o {new.csv}", 2, "GNSS: no fix inside the run"},
+      {"13", run + "--gnss {gnss_ok.csv} --gyro-model @{m2.txt} -o {new.csv}", 2,
+       "the wrong number of axes"},
+      {"13", run + "--gnss {gnss_ok.csv} --accel-model 'WN' -o {new.csv}", 2,
+       "every parameter needs a value"},
+      {"13", "nav run --trajectory {traj.csv} --imu {imu_back.csv} -o {new.csv}", 2,
+       "time 0.01 s does not increase"},
+      {"13", "nav run --trajectory {traj.csv} --imu {traj.csv} -o {new.csv}", 2,
+       "expected time_s, gyro_x"},
+      {"13", run + "--lever-arm 1,2 -o {new.csv}", 1, "expected x,y,z [m]"},
+      {"13", run + "-o {traj_imu.csv}", 2, "is the input file"},
+      {"13", run + "-o {new.csv} --errors {new.json}", 1, "expected a file name ending in .csv"},
+      {"13", run + "--gnss {gnss_ok.csv} --gnss-sigma 0 -o {new.csv}", 1,
+       "expected a finite number > 0 [m]"},
+      {"13", "nav run --imu {traj_imu.csv} -o {new.csv}", 1, "--trajectory is required"},
+  };
+  for (const auto& c : run_cases) check(c);
+  const std::string mc = "nav mc --trajectory {traj.csv} --runs 2 ";
+  const std::vector<Case> mc_cases = {
+      {"13", mc + "--outage 0.01-5 -o {new.json}", 2,
+       "outage [0.01, 5] s, expected start ≤ end inside the run"},
+      {"13", mc + "--outage 0.02-0.01 -o {new.json}", 1, "expected START-END in seconds"},
+      {"13", mc + "--outage abc -o {new.json}", 1, "expected START-END in seconds"},
+      {"13", "nav mc --trajectory {traj.csv} --runs 0", 1, "expected an integer in [1, 100000]"},
+      {"13", mc + "--truth-gyro @{m2.txt} -o {new.json}", 2, "the wrong number of axes"},
+      {"13", mc + "-o {new.csv}", 1, "expected a file name ending in .json"},
+      {"13", mc + "--initial-sigma 1,2 -o {new.json}", 1, "position,velocity,attitude"},
+      {"13", mc + "--gnss-rate 0 -o {new.json}", 1, "expected a finite number > 0 [Hz]"},
+      {"13", "nav mc --trajectory {traj_back.csv} -o {new.json}", 2, "does not increase"},
+      {"13", mc + "--noise-recording {w.csv} --noise-units deg/s,furlong -o {new.json}", 1,
+       "'furlong' is not an accelerometer unit"},
+      {"13", mc + "--noise-recording {nosuch.csv} -o {new.json}", 2, "No such file or directory"},
+      {"13", mc + "--noise-recording {w.csv} -o {new.json}", 2, "gyro_x"},
+  };
+  for (const auto& c : mc_cases) check(c);
+  const auto ok = run_cli("nav run --trajectory " + path("traj.csv") + " --imu " +
+                              path("traj_imu.csv") + " --gnss " + path("gnss_ok.csv") + " -o -",
+                          scratch_->path());
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.out.substr(0, ok.out.find('\n')),
+            "t_s,x_N_m,x_E_m,x_D_m,roll_rad,pitch_rad,yaw_rad");
+  // And the good file works, writing exactly its output.
+  const auto r =
+      run_cli("nav emulate --trajectory " + path("traj.csv") + " -o -", scratch_->path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "time_s[s],gyro_x[rad/s],gyro_y[rad/s],gyro_z[rad/s],accel_x[m/s²],accel_y[m/s²],"
+            "accel_z[m/s²]");
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // header + 2 intervals
+}
+
 }  // namespace
 }  // namespace latent::testing
