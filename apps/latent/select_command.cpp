@@ -41,24 +41,26 @@ struct ColumnSelection {
   ColumnFit fit;  // the selected model's fit, as `fit` reports it
 };
 
-ColumnSelection from_selection(const Series& col, gmwm::Selection s) {
+// The fields Selection and PooledSelection share.
+template <class S>
+ColumnSelection common_fields(S& s) {
   ColumnSelection c;
   c.candidates = std::move(s.candidates);
   c.selected = s.selected;
   c.status = s.status;
   c.message = s.message;
   c.timings = s.timings;
+  return c;
+}
+
+ColumnSelection from_selection(const Series& col, gmwm::Selection s) {
+  ColumnSelection c = common_fields(s);
   c.fit = from_gmwm(col, s.fit);
   return c;
 }
 
 ColumnSelection from_pooled_selection(const Series& col, gmwm::PooledSelection s) {
-  ColumnSelection c;
-  c.candidates = std::move(s.candidates);
-  c.selected = s.selected;
-  c.status = s.status;
-  c.message = s.message;
-  c.timings = s.timings;
+  ColumnSelection c = common_fields(s);
   c.pooled = true;
   c.splits = s.splits;
   c.estimation = s.estimation;

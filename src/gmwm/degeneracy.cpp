@@ -57,43 +57,53 @@ Eigen::VectorXd wv_standard_errors(const variance::WaveletVariance& wv, int firs
   return diagonal_weights(wv, first, last).diagonal().cwiseInverse().cwiseSqrt();
 }
 
-WhiteNoiseEquivalent white_noise_equivalent(const process::Process& c, std::span<const double> taus,
-                                            const Eigen::VectorXd& se) {
-  WhiteNoiseEquivalent out;
+namespace {
+
+// The multiple s of a unit process's WV w (s·w, least squares weighted by 1/se²) that best matches
+// the component's WV g over taus, and the largest deviation |g − s·w| / se.
+struct ScaledMatch {
+  double scale = 0.0;
+  double max_deviation = 0.0;
+  double last_unit = 0.0;  // w at the last level
+};
+ScaledMatch scaled_match(const process::Process& c, const process::Process& unit,
+                         std::span<const double> taus, const Eigen::VectorXd& se) {
+  ScaledMatch out;
   const auto L = static_cast<Eigen::Index>(taus.size());
   Eigen::VectorXd g(L), w(L);
   for (Eigen::Index j = 0; j < L; ++j) {
     g(j) = c.wavelet_variance(taus[static_cast<std::size_t>(j)]);
-    w(j) = 1.0 / taus[static_cast<std::size_t>(j)];  // ν_WN(τ; σ² = 1) = 1/τ (MATHS 1.1)
+    w(j) = unit.wavelet_variance(taus[static_cast<std::size_t>(j)]);
   }
   const Eigen::ArrayXd iv = se.array().square().inverse();
   const double den = (w.array().square() * iv).sum();
-  out.variance = den > 0 ? (g.array() * w.array() * iv).sum() / den : 0.0;
-  out.max_deviation = ((g - out.variance * w).array().abs() / se.array()).maxCoeff();
+  out.scale = den > 0 ? (g.array() * w.array() * iv).sum() / den : 0.0;
+  out.max_deviation = ((g - out.scale * w).array().abs() / se.array()).maxCoeff();
   if (!std::isfinite(out.max_deviation))
     out.max_deviation = std::numeric_limits<double>::infinity();
+  out.last_unit = w(L - 1);
   return out;
+}
+
+std::unique_ptr<process::Process> unit_process(const char* code) {
+  auto p = process::make_process(code);
+  p->set_values(Eigen::VectorXd::Constant(1, 1.0));
+  return p;
+}
+
+}  // namespace
+
+WhiteNoiseEquivalent white_noise_equivalent(const process::Process& c, std::span<const double> taus,
+                                            const Eigen::VectorXd& se) {
+  // ν_WN(τ; σ² = 1) = 1/τ (MATHS 1.1).
+  const auto m = scaled_match(c, *unit_process("WN"), taus, se);
+  return {m.scale, m.max_deviation};
 }
 
 RandomWalkEquivalent random_walk_equivalent(const process::Process& c, std::span<const double> taus,
                                             const Eigen::VectorXd& se) {
-  RandomWalkEquivalent out;
-  const auto L = static_cast<Eigen::Index>(taus.size());
-  auto rw = process::make_process("RW");
-  rw->set_values(Eigen::VectorXd::Constant(1, 1.0));
-  Eigen::VectorXd g(L), w(L);
-  for (Eigen::Index j = 0; j < L; ++j) {
-    g(j) = c.wavelet_variance(taus[static_cast<std::size_t>(j)]);
-    w(j) = rw->wavelet_variance(taus[static_cast<std::size_t>(j)]);  // ν_RW(τ; γ² = 1)
-  }
-  const Eigen::ArrayXd iv = se.array().square().inverse();
-  const double den = (w.array().square() * iv).sum();
-  out.gamma2 = den > 0 ? (g.array() * w.array() * iv).sum() / den : 0.0;
-  out.max_deviation = ((g - out.gamma2 * w).array().abs() / se.array()).maxCoeff();
-  if (!std::isfinite(out.max_deviation))
-    out.max_deviation = std::numeric_limits<double>::infinity();
-  out.visible = out.gamma2 * w(L - 1) > se(L - 1);
-  return out;
+  const auto m = scaled_match(c, *unit_process("RW"), taus, se);
+  return {m.scale, m.max_deviation, m.scale * m.last_unit > se(se.size() - 1)};
 }
 
 namespace {

@@ -17,6 +17,7 @@
 #include "latent/variance/biweight.hpp"
 #include "optimiser.hpp"
 #include "starting_values.hpp"
+#include "timing.hpp"
 
 namespace latent::gmwm {
 
@@ -54,10 +55,8 @@ std::string_view to_string(Intervals c) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using detail::Clock;
+using detail::seconds_since;
 
 // Independent random streams of one fit (Rng::derive(seed, stream, b)).
 constexpr std::uint64_t kStreamWeights = 1;  // kStreamIntervals = 2 in fit_inference.cpp

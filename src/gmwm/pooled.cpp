@@ -16,14 +16,13 @@
 #include "latent/gmwm/objective.hpp"
 #include "optimiser.hpp"
 #include "pooled_internal.hpp"
+#include "timing.hpp"
 
 namespace latent::gmwm {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using detail::Clock;
+using detail::seconds_since;
 
 // Random streams of a pooled fit (fit() uses 1 and 2, select() 11 and 12).
 constexpr std::uint64_t kStreamResample = 21;

@@ -20,14 +20,13 @@
 #include "optimiser.hpp"
 #include "optimism.hpp"
 #include "select_internal.hpp"
+#include "timing.hpp"
 
 namespace latent::gmwm {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using detail::Clock;
+using detail::seconds_since;
 
 // Random streams of a selection (fit() uses 1 and 2 for its own).
 constexpr std::uint64_t kStreamOptimism = 11;

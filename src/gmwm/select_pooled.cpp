@@ -14,14 +14,13 @@
 #include "latent/gmwm/select.hpp"
 #include "pooled_internal.hpp"
 #include "select_internal.hpp"
+#include "timing.hpp"
 
 namespace latent::gmwm {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using detail::Clock;
+using detail::seconds_since;
 
 constexpr std::uint64_t kStreamSplits = 31;
 constexpr std::uint64_t kStreamSplitBootstrap = 32;
