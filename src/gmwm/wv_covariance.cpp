@@ -94,9 +94,19 @@ constexpr double kGLw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458
                             0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
                             0.2223810344533745, 0.1012285362903763};
 
-// Long-run variance S_X(0) = Σ_h γ_X(h) of the stationary components (0 for RW/DR, which the
-// increment spectrum covers; QN is over-differenced: 0).
-double long_run_variance(const process::Model& model) {
+// Long-run variance of the stationary components over a record of n samples, Σ_{|h|<n} γ_X(h)
+// (0 for RW/DR, which the increment spectrum covers; QN is over-differenced: 0). The sum stops at
+// the record: the drift × noise term below telescopes to X at distances below n, so for a GM/AR1
+// whose correlation time exceeds the record the infinite sum σ²(1 + φ)/(1 − φ) would be far too
+// large (βΔt = 4e-18 on an ADIS16405 gyro fit: 2e12 × σ², which inflated V by 10⁶ at the top
+// levels and let every model "fit"); as βΔt → 0 the truncated sum tends to (2n − 1)σ².
+double long_run_variance(const process::Model& model, std::int64_t n) {
+  const double nm1 = static_cast<double>(std::max<std::int64_t>(n, 1) - 1);
+  // 1 + 2φ(1 − φ^{n−1})/(1 − φ) for φ = e^{−d}, d ≥ 0, without cancellation.
+  auto truncated_sum = [&](double d) {
+    if (d <= 0) return 2 * nm1 + 1;
+    return 1 + 2 * std::exp(-d) * -std::expm1(-d * nm1) / -std::expm1(-d);
+  };
   double s = 0;
   for (std::size_t k = 0; k < model.size(); ++k) {
     const auto& p = model[k];
@@ -105,16 +115,15 @@ double long_run_variance(const process::Model& model) {
       s += param(p, "sigma2");
     } else if (code == "AR1") {
       const double phi = param(p, "phi");
-      s += param(p, "sigma2") / ((1 - phi) * (1 - phi));
+      const double g0 = param(p, "sigma2") / ((1 - phi) * (1 + phi));
+      if (phi > 0) {
+        s += g0 * truncated_sum(-std::log(phi));
+      } else {  // φ ≤ 0: short-range, the infinite sum is exact to rounding
+        s += param(p, "sigma2") / ((1 - phi) * (1 - phi));
+      }
     } else if (code == "GM") {
-      const double d = param(p, "beta") / p.rate_hz();
-      // (1 + φ)/(1 − φ) with 1 − φ = −expm1(−βΔt). A GM whose correlation time exceeds the
-      // record is not short-range: its long-run variance is infinite or meaningless, and like RW
-      // it is left out of this short-range correction (fit.cpp flags it at a bound).
-      const double phi = std::exp(-d);
-      const double lrv = d > 1e-5 ? param(p, "sigma2_gm") * (1 + phi) / (1 - phi)
-                                  : param(p, "sigma2_gm") * (1 + phi) / -std::expm1(-d);
-      if (std::isfinite(lrv)) s += lrv;
+      const double v = param(p, "sigma2_gm") * truncated_sum(param(p, "beta") / p.rate_hz());
+      if (std::isfinite(v)) s += v;
     } else if (code == "MA1") {
       const double th = param(p, "theta");
       s += param(p, "sigma2") * (1 + th) * (1 + th);
@@ -196,7 +205,7 @@ Eigen::MatrixXd wv_covariance_spectral(const process::Model& model, int levels, 
   }
   const double S0 = increment_spectrum(model, 0.0);
   const double omega = model.increment_mean();
-  const double lrv = omega != 0.0 ? long_run_variance(model) : 0.0;
+  const double lrv = omega != 0.0 ? long_run_variance(model, n) : 0.0;
   Eigen::MatrixXd V(J, J);
   for (int j = 0; j < J; ++j) {
     for (int k = j; k < J; ++k) {

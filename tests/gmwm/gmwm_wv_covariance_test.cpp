@@ -171,3 +171,31 @@ TEST(GmwmWvCovariance, QuantisationNoiseFourthCumulant) {
 }
 
 }  // namespace
+
+namespace latent::gmwm {
+namespace {
+
+// With a drift, V has a drift × noise term in the long-run variance of the stationary part; over a
+// record of n samples that sum stops at lag n, so a GM slower than the record (βΔt → 0) adds
+// (2n − 1)σ² and V stays finite and continuous in β. The infinite sum σ²(1 + φ)/(1 − φ) grew as
+// 1/β: at βΔt = 3.8e-18 (an ADIS16405 gyro fit) the top level's SE was 70 against ν̂ = 1.7e-4.
+TEST(GmwmWvCovariance, ADriftWithAGmSlowerThanTheRecordKeepsVFinite) {
+  auto with_beta = [](double beta) {
+    char text[128];
+    std::snprintf(text, sizeof text,
+                  "WN(sigma2=0.149)+DR(omega=-9e-7)+GM(beta=%.3g,sigma2_gm=8.5e-6)", beta);
+    auto m = process::Model::parse(text);
+    m.set_rate_hz(100);
+    return model_wv_covariance(m, 18, 1000000, 5, 18);
+  };
+  const Eigen::MatrixXd a = with_beta(1e-12), b = with_beta(1e-16);
+  for (Eigen::Index j = 0; j < a.rows(); ++j) {
+    EXPECT_TRUE(std::isfinite(a(j, j)));
+    EXPECT_NEAR(b(j, j), a(j, j), 1e-3 * a(j, j)) << "level " << j + 5;
+  }
+  // The top level's SE stays at the WV's order (ν̂ ≈ 1.7e-4 there), not 70.
+  EXPECT_LT(std::sqrt(b(13, 13)), 1e-2);
+}
+
+}  // namespace
+}  // namespace latent::gmwm
