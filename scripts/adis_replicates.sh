@@ -21,7 +21,7 @@ for group in gyro accel; do
   else cols=accel_x,accel_y,accel_z; unit=g; levels=3-18; fi
   echo "== $group: selection per recording"
   "$L" select "${files[@]}" --rate 100 --columns "$cols" --unit "$unit" --levels "$levels" \
-    --model "$MODEL" --ci none -q -o "$OUT/${group}_per_recording.json"
+    --model "$MODEL" -q -o "$OUT/${group}_per_recording.json"
   echo "== $group: selection across the recordings (CV-WVIC)"
   "$L" select "${files[@]}" --rate 100 --columns "$cols" --unit "$unit" --levels "$levels" \
     --model "$MODEL" --pool \

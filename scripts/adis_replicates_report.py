@@ -21,8 +21,9 @@ def load(path):
 
 
 def engineering(col, name):
+    """The first component's `name` (the WN's, or the GM's that is the white noise)."""
     for e in col["fit"]["engineering"] if "fit" in col else col["engineering"]:
-        if e["name"] == name and e["component"] == "WN":
+        if e["name"] == name:
             return e
     return None
 
@@ -77,8 +78,11 @@ def main(out):
                 ax.loglog(wv["scale_s"], wv["variance"], ".-", lw=0.8, ms=3, alpha=0.7,
                           label=f"recording {i}")
             pf = fit["columns"][a]
-            ax.loglog(pf["wv"]["scale_s"], pf["wv"]["fitted"], "k-", lw=2,
+            lo, hi = pf["levels"]["first"] - 1, pf["levels"]["last"]
+            ax.loglog(pf["wv"]["scale_s"][lo:hi], pf["wv"]["fitted"][lo:hi], "k-", lw=2,
                       label="pooled fit: " + sel["columns"][a]["selected"])
+            ax.loglog(pf["wv"]["scale_s"][:lo + 1], pf["wv"]["fitted"][:lo + 1], "k:", lw=1.5,
+                      label="(levels not fitted)")
             ax.set_title(f"{name} ({unit})")
             ax.grid(True, which="both", alpha=0.3)
             if g == 1:
