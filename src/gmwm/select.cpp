@@ -335,43 +335,40 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
 
+  // Rank the candidates in place; their hat matrices and residuals follow the same permutation.
   std::vector<Candidate> cands;
   for (auto& sc : scored) cands.push_back(std::move(sc.c));
   const auto order = detail::rank_candidates(cands);
-  std::vector<Scored> ranked(order.size());
-  for (std::size_t r = 0; r < order.size(); ++r) {
-    ranked[r] = std::move(scored[order[r]]);
-    ranked[r].c = std::move(cands[r]);
-  }
-  std::vector<Candidate> view;
-  for (const auto& r : ranked) view.push_back(r.c);
-  const std::size_t sel = detail::choose_candidate(view, opt, out.message);
+  const std::size_t sel = detail::choose_candidate(cands, opt, out.message);
 
   // Equivalence to the selected candidate: resample ν̂ ~ N(ν̂, V), each candidate's objective
   // linearised at its estimate; a candidate is equivalent when the lower α/2 quantile of its
   // WVIC minus the selected one's is ≤ 0.
   const Eigen::MatrixXd E = detail::gaussian_draws(out.wv_covariance, opt.equivalence_draws,
                                                    opt.fit.seed, kStreamEquivalence);
-  const auto& s_sel = ranked[sel];
-  const Eigen::VectorXd f_sel = detail::linearised_objectives(s_sel.r, s_sel.H, out.omega, E);
-  for (std::size_t i = 0; i < ranked.size(); ++i) {
-    auto& c = ranked[i].c;
+  auto linearised = [&](std::size_t r) {
+    const auto& sc = scored[order[r]];
+    return detail::linearised_objectives(sc.r, sc.H, out.omega, E);
+  };
+  const Eigen::VectorXd f_sel = linearised(sel);
+  const Candidate& c_sel = cands[sel];
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    auto& c = cands[i];
     if (i == sel) {
       c.equivalent = true;
       continue;
     }
     if (!std::isfinite(c.criterion)) continue;
-    const Eigen::VectorXd f = detail::linearised_objectives(ranked[i].r, ranked[i].H, out.omega, E);
-    const Eigen::VectorXd d = (f - f_sel).array() + (c.optimism - s_sel.c.optimism);
+    const Eigen::VectorXd d = (linearised(i) - f_sel).array() + (c.optimism - c_sel.optimism);
     std::vector<double> dv(d.data(), d.data() + d.size());
     // A tolerance of 1e-9 of the criterion: candidates that are the same fit (a degenerate one and
     // the smaller one it equals) differ by rounding only.
     c.equivalent = detail::percentile(std::move(dv), opt.fit.alpha / 2) <=
-                   1e-9 * std::max(1.0, std::abs(s_sel.c.criterion));
+                   1e-9 * std::max(1.0, std::abs(c_sel.criterion));
   }
   out.timings.candidates = seconds_since(t0);
 
-  for (auto& s : ranked) out.candidates.push_back(std::move(s.c));
+  out.candidates = std::move(cands);
   out.selected = sel;
 
   // The selected model, fitted as fit() fits it (the user's weights and intervals).
