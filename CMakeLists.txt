@@ -51,11 +51,12 @@ latent_module(variance DEPS latent::core)
 latent_module(gmwm DEPS latent::process latent::variance Ceres::ceres)
 latent_module(statespace DEPS latent::process fmt::fmt)
 latent_module(nav DEPS latent::statespace latent::io fmt::fmt)
+latent_module(calibrate DEPS latent::gmwm latent::io fmt::fmt)
 
 add_library(latent INTERFACE)
 add_library(latent::latent ALIAS latent)
 target_link_libraries(latent INTERFACE latent::core latent::io latent::process latent::variance
-  latent::gmwm latent::statespace latent::nav)
+  latent::gmwm latent::statespace latent::nav latent::calibrate)
 
 add_subdirectory(apps/latent)
 latent_pch(latent_cli_lib cli ${LATENT_PCH_STD_HEADERS} ${LATENT_PCH_EIGEN_HEADERS} <fmt/format.h>

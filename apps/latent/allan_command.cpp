@@ -1,9 +1,12 @@
 // latent allan FILE: Allan-family deviations per column with EDF-based confidence intervals.
+#include <cmath>
+
 #include <fmt/core.h>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "latent/calibrate/allan_slope.hpp"
 #include "latent/core/error.hpp"
 #include "latent/variance/allan_variance.hpp"
 #include "text_table.hpp"
@@ -18,7 +21,101 @@ struct AllanArgs {
   int noise_alpha = 99;  // 99 = identify per τ
   bool no_ci = false;
   std::string data = "rate";
+  std::string slopes;      // --slopes "WN:1-14,RW:18-22" | auto
+  bool pool_axes = false;  // --pool-axes: one estimate over every column
 };
+
+// The Allan-slope part of a run (--slopes): per column, and pooled over the columns.
+struct SlopeResults {
+  std::vector<std::vector<calibrate::SlopeEstimate>> per_column;
+  std::vector<calibrate::AvLinearFit> av_fits;
+  std::vector<calibrate::SlopeEstimate> pooled;
+};
+
+calibrate::AllanCurve curve_of(const variance::AllanResult& r) {
+  calibrate::AllanCurve c;
+  c.tau_s.assign(r.tau_s.begin(), r.tau_s.end());
+  c.adev.assign(r.deviation.begin(), r.deviation.end());
+  if (r.edf.size() == r.tau_s.size() && r.edf.size() > 0 && r.edf(0) > 0)
+    c.edf.assign(r.edf.begin(), r.edf.end());
+  return c;
+}
+
+SlopeResults slope_results(const AllanArgs& a, const std::vector<variance::AllanResult>& results,
+                           const std::vector<Series>& series) {
+  SlopeResults out;
+  std::vector<calibrate::AllanCurve> curves;
+  for (const auto& r : results) curves.push_back(curve_of(r));
+  const bool automatic = a.slopes == "auto";
+  const auto given =
+      automatic ? std::vector<calibrate::SlopeRange>{} : calibrate::parse_slope_ranges(a.slopes);
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const auto ranges = automatic ? calibrate::auto_slope_ranges(curves[c]) : given;
+    std::vector<calibrate::SlopeEstimate> e;
+    for (const auto& r : ranges) {
+      try {
+        e.push_back(
+            calibrate::slope_estimate(std::span(&curves[c], 1), r, series[c].unit, a.confidence));
+      } catch (const InvalidArgument& ex) {
+        throw InvalidArgument("column '" + series[c].name + "': " + ex.what());
+      }
+    }
+    out.per_column.push_back(std::move(e));
+    out.av_fits.push_back(calibrate::av_linear_fit(curves[c], series[c].unit));
+  }
+  if (a.pool_axes && !curves.empty()) {
+    for (std::size_t c = 1; c < series.size(); ++c)
+      if (series[c].unit != series[0].unit)
+        throw InvalidArgument("--pool-axes: column '" + series[c].name + "' is in '" +
+                              series[c].unit + "', column '" + series[0].name + "' in '" +
+                              series[0].unit + "'; pool axes of one sensor in one unit");
+    std::vector<calibrate::SlopeRange> ranges = given;
+    if (automatic) {  // ranges of the pooled (geometric-mean) curve
+      calibrate::AllanCurve g = curves[0];
+      for (std::size_t j = 0; j < g.adev.size(); ++j) {
+        double s = 0;
+        for (const auto& k : curves) s += std::log(k.adev[j]);
+        g.adev[j] = std::exp(s / static_cast<double>(curves.size()));
+      }
+      ranges = calibrate::auto_slope_ranges(g);
+    }
+    for (const auto& r : ranges)
+      out.pooled.push_back(calibrate::slope_estimate(curves, r, series[0].unit, a.confidence));
+  }
+  return out;
+}
+
+nlohmann::json slope_json(const calibrate::SlopeEstimate& e) {
+  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"term", std::string(calibrate::to_string(e.range.term))},
+          {"first", e.range.first},
+          {"last", e.range.last},
+          {"name", e.name},
+          {"symbol", e.symbol},
+          {"unit", e.unit},
+          {"value", e.value},
+          {"ci_low", finite(e.ci_low)},
+          {"ci_high", finite(e.ci_high)},
+          {"axes", e.axes},
+          {"points", e.points}};
+}
+
+void print_slopes(const std::string& title, const std::vector<calibrate::SlopeEstimate>& e,
+                  double confidence) {
+  fmt::print("{}\n", title);
+  if (e.empty()) {
+    fmt::print("  no range where one slope dominates\n");
+    return;
+  }
+  TextTable t({"term", "scales", "symbol", "value", "unit",
+               fmt::format("{} % low", num(100 * confidence, 4)), "high"});
+  for (const auto& s : e)
+    t.add_row({std::string(calibrate::to_string(s.range.term)),
+               fmt::format("{}–{}", s.range.first, s.range.last), s.symbol, num(s.value), s.unit,
+               std::isfinite(s.ci_low) ? num(s.ci_low) : "-",
+               std::isfinite(s.ci_high) ? num(s.ci_high) : "-"});
+  t.print();
+}
 
 variance::AllanType parse_type(const std::string& s) {
   if (s == "overlapping") return variance::AllanType::overlapping;
@@ -84,6 +181,16 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
   opt.confidence = a.confidence;
   opt.intervals = !a.no_ci;
   if (a.noise_alpha != 99) opt.noise_alpha = a.noise_alpha;
+  if (!a.slopes.empty() && a.slopes != "auto") {
+    try {
+      (void)calibrate::parse_slope_ranges(a.slopes);
+    } catch (const InvalidArgument& e) {
+      throw UsageError(e.what());
+    }
+  }
+  if (a.pool_axes && a.slopes.empty()) throw UsageError("--pool-axes needs --slopes");
+  if (!a.slopes.empty() && opt.type != variance::AllanType::overlapping)
+    throw UsageError("--slopes applies to --type overlapping (the σ(τ) forms of MATHS 3.4)");
   if (!begin_run(out, {}, {in.path})) return;
   const io::SeriesFile f = load_input(in);
   std::vector<variance::AllanResult> results;
@@ -127,7 +234,38 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
     }
     j["columns"].push_back(jc);
   }
+  SlopeResults slopes;
+  if (!a.slopes.empty()) {
+    slopes = slope_results(a, results, f.series);
+    j["slopes"] = a.slopes;
+    for (std::size_t c = 0; c < results.size(); ++c) {
+      auto& jc = j["columns"][c];
+      jc["slopes"] = nlohmann::json::array();
+      for (const auto& e : slopes.per_column[c]) jc["slopes"].push_back(slope_json(e));
+      jc["av_fit"] = nlohmann::json::array();
+      for (const auto& t : slopes.av_fits[c].terms)
+        jc["av_fit"].push_back({{"symbol", t.symbol}, {"unit", t.unit}, {"value", t.value}});
+    }
+    if (a.pool_axes) {
+      j["pooled_slopes"] = nlohmann::json::array();
+      for (const auto& e : slopes.pooled) j["pooled_slopes"].push_back(slope_json(e));
+    }
+  }
+  auto slopes_csv = [&] {
+    std::string s = "column,term,first,last,symbol,value,ci_low,ci_high,unit\n";
+    auto row = [&](const std::string& col, const calibrate::SlopeEstimate& e) {
+      s += fmt::format("{},{},{},{},{},{},{},{},{}\n", col, calibrate::to_string(e.range.term),
+                       e.range.first, e.range.last, e.symbol, exact(e.value),
+                       std::isfinite(e.ci_low) ? exact(e.ci_low) : "",
+                       std::isfinite(e.ci_high) ? exact(e.ci_high) : "", e.unit);
+    };
+    for (std::size_t c = 0; c < slopes.per_column.size(); ++c)
+      for (const auto& e : slopes.per_column[c]) row(f.series[c].name, e);
+    for (const auto& e : slopes.pooled) row("pooled", e);
+    return s;
+  };
   auto csv = [&] {
+    if (!a.slopes.empty()) return slopes_csv();
     std::string s =
         "column,cluster_samples,tau_s,n_terms,noise_alpha,edf,variance,deviation,deviation_low,"
         "deviation_high\n";
@@ -170,8 +308,24 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
         t.add_row(row);
       }
       t.print();
+      if (!a.slopes.empty()) {
+        print_slopes(fmt::format("Allan-slope estimates of '{}' ({})", f.series[c].name,
+                                 a.slopes == "auto" ? "ranges found automatically" : a.slopes),
+                     slopes.per_column[c], a.confidence);
+        std::string terms;
+        for (const auto& t : slopes.av_fits[c].terms)
+          terms += fmt::format("{}{} = {} {}", terms.empty() ? "" : ", ", t.symbol, num(t.value),
+                               t.unit);
+        fmt::print("  weighted least-squares fit of the AV by its linear terms: {}\n",
+                   terms.empty() ? "none" : terms);
+      }
       if (c + 1 < results.size()) fmt::print("\n");
     }
+    if (a.pool_axes)
+      print_slopes(fmt::format("\nAllan-slope estimates pooled over {} columns (geometric mean "
+                               "over columns and scales)",
+                               results.size()),
+                   slopes.pooled, a.confidence);
   };
   // A NaN/Inf along the way is a failed estimation (exit 3, no file), never a table with exit 0.
   emit_or_fail(out, j, csv, table, first_numerical_failure(results, f.series));
@@ -199,6 +353,12 @@ void register_allan_command(CLI::App& app) {
   cmd->add_option("--data", a->data, "rate (IMU rates, fractional frequency) | phase (seconds)")
       ->check(CLI::IsMember({"rate", "phase"}))
       ->capture_default_str();
+  cmd->add_option("--slopes", a->slopes,
+                  "Allan-slope estimates (MATHS 3.4) on scale ranges, e.g. \"WN:1-14,RW:18-22\" "
+                  "(terms QN, WN, BI, RW, DR; 1-based scale indices), or auto");
+  cmd->add_flag("--pool-axes", a->pool_axes,
+                "With --slopes: one estimate over every column (geometric mean over columns and "
+                "scales)");
   add_output_args(*cmd, *out, "the deviations");
   cmd->callback([in, a, out] { run(*in, *a, *out); });
 }

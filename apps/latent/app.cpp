@@ -27,6 +27,7 @@ int run_command_line(int argc, const char* const* argv) {
   register_simulate_command(app);
   register_fit_command(app);
   register_select_command(app);
+  register_imu_command(app);
   register_kf_command(app);
   register_nav_command(app);
   try {

@@ -10,6 +10,7 @@ void register_simulate_command(CLI::App& app);
 void register_fit_command(CLI::App& app);
 void register_select_command(CLI::App& app);
 void register_kf_command(CLI::App& app);
+void register_imu_command(CLI::App& app);
 void register_nav_command(CLI::App& app);
 // Subcommands of `latent nav` (registered by register_nav_command).
 void register_nav_emulate_command(CLI::App& nav);

@@ -94,42 +94,51 @@ constexpr double kGLw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458
                             0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
                             0.2223810344533745, 0.1012285362903763};
 
-// Long-run variance of the stationary components over a record of n samples, Σ_{|h|<n} γ_X(h)
-// (0 for RW/DR, which the increment spectrum covers; QN is over-differenced: 0). The sum stops at
-// the record: the drift × noise term below telescopes to X at distances below n, so for a GM/AR1
-// whose correlation time exceeds the record the infinite sum σ²(1 + φ)/(1 − φ) would be far too
-// large (βΔt = 4e-18 on an ADIS16405 gyro fit: 2e12 × σ², which inflated V by 10⁶ at the top
-// levels and let every model "fit"); as βΔt → 0 the truncated sum tends to (2n − 1)σ².
-double long_run_variance(const process::Model& model, std::int64_t n) {
+// Drift × stationary noise (see wv_covariance_spectral): Cov(Σ_t W_{j,t}, Σ_t W_{k,t})/2 from the
+// stationary components, Σ_c Σ_ab g^j_a g^k_b [γ_c(a − b) − γ_c(L + a − b)], with g the triangle
+// filters (Σ g^j = G_j = τ_j/4, Σ_a g^j_a g^k_a = P) and L the distance between the record's two
+// ends. A short-range component gives S_X(0)·P (its far term vanishes). For a GM/AR1 (γ = γ₀φ^|h|)
+// the local sum is at most both S_X(0)·P (S_X peaks at f = 0) and γ₀ G_j G_k (|γ| ≤ γ₀, g ≥ 0),
+// each exact in its own limit, and the far term is γ₀ φ^L G_j G_k: a GM whose correlation time
+// exceeds the record then adds γ₀(1 − φ^L) G_j G_k — the variance of X_end − X_start, as the
+// random walk it behaves like — where the long-run variance alone (γ₀(2n − 1), or γ₀(1 + φ)/(1 − φ)
+// untruncated) inflated V at the top levels by 10⁵–10¹² (an ADIS16405 gyro fit, and a "random
+// constant" GM in the maximal model of a selection: its optimism came out 10⁵ instead of ≈ 2p).
+double drift_noise_term(const process::Model& model, std::int64_t n, double P, double GjGk,
+                        double L) {
   const double nm1 = static_cast<double>(std::max<std::int64_t>(n, 1) - 1);
-  // 1 + 2φ(1 − φ^{n−1})/(1 − φ) for φ = e^{−d}, d ≥ 0, without cancellation.
+  // 1 + 2φ(1 − φ^{n−1})/(1 − φ) for φ = e^{−d}, d ≥ 0, without cancellation: Σ_{|h|<n} φ^|h|.
   auto truncated_sum = [&](double d) {
     if (d <= 0) return 2 * nm1 + 1;
     return 1 + 2 * std::exp(-d) * -std::expm1(-d * nm1) / -std::expm1(-d);
+  };
+  auto exponential = [&](double g0, double d) {
+    const double local = std::min(g0 * truncated_sum(d) * P, g0 * GjGk);
+    const double far = g0 * std::exp(-d * L) * GjGk;
+    const double v = local - far;
+    return std::isfinite(v) && v > 0 ? v : 0.0;
   };
   double s = 0;
   for (std::size_t k = 0; k < model.size(); ++k) {
     const auto& p = model[k];
     const std::string code(p.code());
     if (code == "WN") {
-      s += param(p, "sigma2");
+      s += param(p, "sigma2") * P;
     } else if (code == "AR1") {
       const double phi = param(p, "phi");
-      const double g0 = param(p, "sigma2") / ((1 - phi) * (1 + phi));
       if (phi > 0) {
-        s += g0 * truncated_sum(-std::log(phi));
+        s += exponential(param(p, "sigma2") / ((1 - phi) * (1 + phi)), -std::log(phi));
       } else {  // φ ≤ 0: short-range, the infinite sum is exact to rounding
-        s += param(p, "sigma2") / ((1 - phi) * (1 - phi));
+        s += param(p, "sigma2") / ((1 - phi) * (1 - phi)) * P;
       }
     } else if (code == "GM") {
-      const double v = param(p, "sigma2_gm") * truncated_sum(param(p, "beta") / p.rate_hz());
-      if (std::isfinite(v)) s += v;
+      s += exponential(param(p, "sigma2_gm"), param(p, "beta") / p.rate_hz());
     } else if (code == "MA1") {
       const double th = param(p, "theta");
-      s += param(p, "sigma2") * (1 + th) * (1 + th);
+      s += param(p, "sigma2") * (1 + th) * (1 + th) * P;
     } else if (code == "ARMA11") {
       const double phi = param(p, "phi"), th = param(p, "theta");
-      s += param(p, "sigma2") * (1 + th) * (1 + th) / ((1 - phi) * (1 - phi));
+      s += param(p, "sigma2") * (1 + th) * (1 + th) / ((1 - phi) * (1 - phi)) * P;
     }
   }
   return s;
@@ -205,7 +214,6 @@ Eigen::MatrixXd wv_covariance_spectral(const process::Model& model, int levels, 
   }
   const double S0 = increment_spectrum(model, 0.0);
   const double omega = model.increment_mean();
-  const double lrv = omega != 0.0 ? long_run_variance(model, n) : 0.0;
   Eigen::MatrixXd V(J, J);
   for (int j = 0; j < J; ++j) {
     for (int k = j; k < J; ++k) {
@@ -220,10 +228,11 @@ Eigen::MatrixXd wv_covariance_spectral(const process::Model& model, int levels, 
       // dominates this term dominates Var(ν̂). For a short-range X: Cov(ΣW_j, ΣW_k) ≈
       // 2 S_X(0) Σ_a g^j_a g^k_a, with Σ g^j g^k = m_j τ_j/(4 τ_k) (j < k) and m(2m² + 1)/(3τ²)
       // (j = k) for the triangle filters.
-      if (lrv > 0) {
+      if (omega != 0.0) {
         const double P = j == k ? m(j) * (2 * m(j) * m(j) + 1) / (3 * tau(j) * tau(j))
                                 : m(j) * tau(j) / (4 * tau(k));
-        v += 4 * mu_j * mu_k * 2 * lrv * P / (M(j) * M(k));
+        const double C = drift_noise_term(model, n, P, tau(j) * tau(k) / 16, std::min(M(j), M(k)));
+        v += 4 * mu_j * mu_k * 2 * C / (M(j) * M(k));
       }
       V(j, k) = V(k, j) = v;
     }

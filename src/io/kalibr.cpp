@@ -52,10 +52,14 @@ std::string kalibr_imu_yaml(const KalibrImu& imu) {
                           "'; expected a ROS topic name such as /imu0 (no blanks or YAML "
                           "special characters)");
   }
+  for (const auto& note : imu.notes)
+    if (note.find_first_of("\n\r") != std::string::npos)
+      throw InvalidArgument("Kalibr note '" + note + "': a comment line has no line break");
   std::string y;
   y += "# Kalibr IMU noise model (continuous time, SI units), written by latent.\n";
   y += "# *_noise_density = white-noise density sigma/sqrt(f); *_random_walk = bias random-walk\n";
   y += "# density gamma*sqrt(f) (MATHS 1.4).\n";
+  for (const auto& note : imu.notes) y += "# " + note + "\n";
   y += "#Accelerometers\n";
   y += "accelerometer_noise_density: " + shortest(imu.accelerometer_noise_density) +
        "  # [ m / s^2 / sqrt(Hz) ]   ( accel \"white noise\" )\n";

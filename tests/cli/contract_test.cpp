@@ -98,6 +98,16 @@ class CliContract : public ::testing::Test {
       xr += std::to_string(v) + "\n";
     }
     write_text(d / "x_deg.csv", xd);
+    // An IMU recording without units in its header, and one whose accelerometer unit is a gyro's.
+    std::string g = "gx,gy,gz,ax,ay,az\n", gu = "gyro_x[deg/s],accel_x[deg/s]\n";
+    for (int i = 0; i < 4000; ++i) {
+      const double v = std::sin(0.31 * i) + 0.03 * (i % 11);
+      const std::string t = std::to_string(v);
+      g += t + "," + t + "," + t + "," + t + "," + t + "," + t + "\n";
+      gu += t + "," + t + "\n";
+    }
+    write_text(d / "imu_nounit.csv", g);
+    write_text(d / "imu_badunit.csv", gu);
     write_text(d / "x_rad.csv", xr);
     fs::create_directory(d / "adir");
     write_text(d / "k.yaml", "model: \"RW(gamma2=0.5)+WN(sigma2=2)\"\nrate: 1\n");
@@ -363,6 +373,34 @@ TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
       {"11", "fit {w.csv} {nosuch.csv} --rate 1 --model WN --pool", 2, "No such file"},
       {"11", "fit {w.csv} {w.csv} --rate 1 --model WN --pool --stationarity-replicates 3", 1,
        "expected an integer in [10, 100000]"},
+      // 12. latent imu: columns, units, the output directory, the maximal model.
+      {"12", "imu {w.csv} --rate 1 -o {newdir}", 2,
+       "no gyroscope or accelerometer column among 'x'"},
+      {"12", "imu {imu_nounit.csv} --rate 100 -o {newdir}", 2,
+       "column 'gx' has no unit in its header; give --gyro-unit"},
+      {"12", "imu {imu_nounit.csv} --rate 100 --gyro-unit deg/s -o {newdir}", 2,
+       "column 'ax' has no unit in its header; give --accel-unit"},
+      {"12", "imu {imu_nounit.csv} --rate 100 --gyro-unit furlong --accel-unit g -o {newdir}", 2,
+       "gyro unit 'furlong': expected rad/s"},
+      {"12", "imu {imu_badunit.csv} --rate 100 -o {newdir}", 2,
+       "accelerometer unit 'deg/s': expected m/s²"},
+      {"12", "imu {imu_nounit.csv} --rate 100 --gyro-columns gx,gy,gz,ax -o {newdir}", 1,
+       "4 columns, expected at most three"},
+      {"12", "imu {imu_nounit.csv} --rate 100 --gyro-columns gx,nosuch -o {newdir}", 2, "nosuch"},
+      {"12",
+       "imu {imu_nounit.csv} --rate 100 --gyro-unit rad/s --accel-unit g --model WN -o "
+       "{newdir}",
+       2, "expected at least two"},
+      {"12", "imu {imu_nounit.csv} --rate 100 -o {w.csv}", 2, "exists and is not a directory"},
+      {"12", "imu {imu_nounit.csv} --rate 100 -o -", 1, "expected a directory"},
+      {"12", "imu {imu_nounit.csv} --rate 100 --json --csv", 1, "exclude each other"},
+      {"12", "imu {imu_nounit.csv} --rate 100 --criterion aic", 1, "smallest-adequate"},
+      {"12", "imu {nosuch.csv} --rate 100 -o {newdir}", 2, "No such file"},
+      {"12", "imu {w.csv} --rate nan", 1, "expected a finite number > 0 [Hz]"},
+      {"12", "allan {w.csv} --rate 1 --slopes 'WN:3-1'", 1, "first scale 3 > last scale 1"},
+      {"12", "allan {w.csv} --rate 1 --slopes 'XX:1-3'", 1, "unknown term 'XX'"},
+      {"12", "allan {w.csv} --rate 1 --slopes 'WN:1-40' -o {new.json}", 2,
+       "the Allan deviation has scales 1..13 only"},
   };
   for (const auto& c : cases) check(c);
 }

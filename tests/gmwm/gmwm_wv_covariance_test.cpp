@@ -197,5 +197,28 @@ TEST(GmwmWvCovariance, ADriftWithAGmSlowerThanTheRecordKeepsVFinite) {
   EXPECT_LT(std::sqrt(b(13, 13)), 1e-2);
 }
 
+// A GM whose correlation time is 10⁶ records long is a random constant over the record: it moves
+// no Haar coefficient, so V must be that of the model without it. The long-run variance of X
+// alone, even truncated to the record ((2n − 1)σ²_gm = 17 against the WN's 0.149), made the
+// drift × noise term 100× too large at the top levels; its far-end term cancels it.
+TEST(GmwmWvCovariance, ARandomConstantGmAddsNothingToVWithADrift) {
+  auto v = [](const char* text) {
+    auto m = process::Model::parse(text);
+    m.set_rate_hz(100);
+    return model_wv_covariance(m, 18, 1000000, 1, 18);
+  };
+  const Eigen::MatrixXd with =
+      v("WN(sigma2=0.149)+DR(omega=-9e-7)+GM(beta=1e-12,sigma2_gm=8.5e-6)");
+  const Eigen::MatrixXd without = v("WN(sigma2=0.149)+DR(omega=-9e-7)");
+  for (Eigen::Index j = 0; j < with.rows(); ++j)
+    EXPECT_NEAR(with(j, j), without(j, j), 1e-3 * without(j, j)) << "level " << j + 1;
+  // The same with the GM as the random walk it is over a record shorter than T_c: a GM with
+  // βΔt·n = 0.01 against RW(γ² = 2βΔt σ²_gm) — the variance of X_end − X_start agrees.
+  const Eigen::MatrixXd gm = v("WN(sigma2=1e-4)+DR(omega=-9e-7)+GM(beta=1e-6,sigma2_gm=1e-2)");
+  const Eigen::MatrixXd rw = v("WN(sigma2=1e-4)+DR(omega=-9e-7)+RW(gamma2=2e-10)");
+  for (Eigen::Index j = 0; j < gm.rows(); ++j)
+    EXPECT_NEAR(gm(j, j), rw(j, j), 0.5 * rw(j, j)) << "level " << j + 1;
+}
+
 }  // namespace
 }  // namespace latent::gmwm

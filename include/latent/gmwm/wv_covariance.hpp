@@ -6,7 +6,9 @@
 //   Σ_h γ_{W_jW_k}(h)²) + the drift term 4 μ_j μ_k G_j(0) G_k(0) S_D(0) / max(M_j, M_k),
 // μ_j = E[W_j] = ω τ_j/4, |G_j(f)|² = sin⁴(π f m_j) / (τ_j² sin⁴(π f)); with a drift, the
 // finite-sample variance of the mean of W_j (a boundary effect of order τ/M², dominant where DR
-// dominates) is added: 8 μ_j μ_k S_X(0) Σ_a g^j_a g^k_a / (M_j M_k).
+// dominates) is added: 8 μ_j μ_k C_jk / (M_j M_k), C_jk = S_X(0) Σ_a g^j_a g^k_a for short-range
+// components and, for a GM/AR1, min(S_X(0) Σ g^j g^k, γ₀ G_j G_k) − γ₀ φ^L G_j G_k (the two ends of
+// the record are correlated when the correlation time exceeds it).
 // Used by the optimal weighting (MATHS 4.2) and the sandwich (MATHS 4.4). The quadrature is
 // log-spaced in f (64 Gauss–Legendre panels per octave) and replaces sin⁴ by its period averages
 // where a level's oscillation is faster than the grid resolves, so the cost is O(J² · J · 512),

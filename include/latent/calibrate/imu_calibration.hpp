@@ -1,0 +1,104 @@
+#pragma once
+// The engineer's workflow over a whole static IMU recording (`latent imu`): per axis the Allan
+// deviation with intervals, the IEEE 952 read-offs and Allan-slope estimates, the selection of a
+// noise model among the sub-models of a maximal model (gmwm::select) with the selected fit's
+// intervals; then one datasheet table for all axes in the units of datasheets, the GMWM values
+// side by side with the Allan read-offs, and the Kalibr noise terms.
+//
+// Typical use:
+//   std::vector<latent::calibrate::AxisInput> axes = ...;  // SI samples (rad/s, m/s²)
+//   latent::calibrate::ImuCalibration c = latent::calibrate::calibrate_imu(axes, {});
+//   for (const auto& row : c.datasheet) ...
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "latent/calibrate/allan_slope.hpp"
+#include "latent/calibrate/imu_columns.hpp"
+#include "latent/core/series.hpp"
+#include "latent/gmwm/select.hpp"
+#include "latent/io/kalibr.hpp"
+#include "latent/variance/allan_variance.hpp"
+
+namespace latent::calibrate {
+
+// The default maximal model (docs/imu.md): quantisation of the output words (QN), angle/velocity
+// random walk (WN), rate random walk (RW), a ramp from warm-up or temperature (DR), and up to three
+// Gauss–Markov processes for the bias-instability region (one per decade of correlation time
+// is enough to follow a flicker floor over the τ range of a static recording; docs/imu.md); 63
+// candidates.
+inline constexpr std::string_view kDefaultImuModel = "QN+WN+RW+DR+3*GM";
+
+struct AxisInput {
+  Series series;  // samples in SI (rad/s for a gyro, m/s² for an accelerometer), name, rate
+  Sensor sensor = Sensor::gyro;
+  char axis = 'x';
+};
+
+// Progress: stage ("allan", "select"), the axis (0-based) and the fraction done of that stage.
+using ImuProgress = std::function<void(std::string_view stage, std::size_t axis, double fraction)>;
+
+struct ImuCalibrationOptions {
+  process::Model maximal = process::Model::parse(kDefaultImuModel);  // one for every axis
+  std::vector<process::Model> maximal_per_axis;  // overrides `maximal` when not empty (one each)
+  gmwm::SelectOptions select;  // selection and final-fit settings (select.fit.alpha: intervals)
+  ImuProgress progress;        // optional
+};
+
+struct AxisCalibration {
+  std::string column;
+  Sensor sensor = Sensor::gyro;
+  char axis = 'x';
+  std::string unit;               // SI unit of the samples
+  variance::AllanResult allan;    // overlapping, octave τ, intervals at 1 − select.fit.alpha
+  std::vector<Readoff> readoffs;  // IEEE 952 N, B, K (SI units)
+  std::vector<SlopeRange> slope_ranges;  // found by auto_slope_ranges
+  std::vector<SlopeEstimate> slopes;     // Allan-slope estimates on those ranges
+  gmwm::Selection selection;             // selection.fit: the selected model with intervals
+  // The selected model's bias instability read off its own Allan deviation the IEEE way (its
+  // minimum on the octave τ grid / 0.664), with a delta-method interval (NaN when the fit has
+  // none). SI unit.
+  double model_bias_instability = 0.0;
+  double model_bias_instability_low = 0.0;
+  double model_bias_instability_high = 0.0;
+  double seconds = 0.0;  // wall-clock time of this axis
+};
+
+struct Interval {
+  double value = 0.0;
+  double low = 0.0;  // NaN: no interval
+  double high = 0.0;
+};
+
+// One line of the datasheet table.
+struct DatasheetRow {
+  std::string column;
+  std::string quantity;          // "angle_random_walk", "bias_instability", "rate_random_walk",
+                                 // "velocity_random_walk", "acceleration_random_walk",
+                                 // "correlation_time", "quantisation", "rate_ramp"
+  std::string symbol;            // "N", "B", "K", "T_c", "Q", "R"
+  std::string unit;              // datasheet unit ("deg/√h", "deg/h", "µg", "s", ...)
+  std::optional<Interval> gmwm;  // the selected model's value and interval
+  std::optional<double> allan;   // the IEEE 952 read-off
+};
+
+struct ImuCalibration {
+  std::vector<AxisCalibration> axes;
+  std::vector<DatasheetRow> datasheet;
+};
+
+// Throws InvalidArgument for no axes, non-finite samples, mismatched options, or what
+// gmwm::select refuses (the message names the column).
+ImuCalibration calibrate_imu(const std::vector<AxisInput>& axes,
+                             const ImuCalibrationOptions& options = {});
+
+// Kalibr's four terms from the calibration (the largest over the axes of a sensor, MATHS §1.4).
+// Kalibr's bias model is a random walk: each selected Gauss–Markov is folded into it by its
+// driving noise (K² + Σ 2βσ²_gm, exact for lags ≪ T_c and conservative beyond), which the
+// file's notes explain; a sensor without a WN gets noise density 0 with a note. nullopt when the
+// calibration has no gyro or no accelerometer axis.
+std::optional<io::KalibrImu> kalibr_export(const ImuCalibration& c);
+
+}  // namespace latent::calibrate

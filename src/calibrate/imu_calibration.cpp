@@ -1,0 +1,232 @@
+#include "latent/calibrate/imu_calibration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <fmt/core.h>
+
+#include "latent/core/distributions.hpp"
+#include "latent/core/error.hpp"
+#include "latent/core/units.hpp"
+
+namespace latent::calibrate {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kBiPlateau = 0.664;  // σ_min / B (IEEE 952), MATHS §3.4
+
+// A datasheet quantity: SI value × factor = value in the datasheet unit.
+struct Quantity {
+  const char* quantity;
+  const char* symbol;
+  const char* unit;
+  double factor;
+};
+
+// The datasheet spelling of each engineering quantity of the GMWM (by its engineering name).
+std::optional<Quantity> datasheet_quantity(Sensor s, std::string_view name) {
+  using namespace units;
+  const bool g = s == Sensor::gyro;
+  if (name == "noise_density")
+    return g ? Quantity{"angle_random_walk", "N", "deg/√h", rad_to_deg * 60.0}
+             : Quantity{"velocity_random_walk", "N", "m/s/√h", 60.0};
+  if (name == "bias_instability")
+    return g ? Quantity{"bias_instability", "B", "deg/h", rad_to_deg * 3600.0}
+             : Quantity{"bias_instability", "B", "µg", 1e6 / g0};
+  if (name == "rate_random_walk")
+    return g ? Quantity{"rate_random_walk", "K", "deg/h/√h", rad_to_deg * 3600.0 * 60.0}
+             : Quantity{"acceleration_random_walk", "K", "m/s²/√h", 60.0};
+  if (name == "correlation_time") return Quantity{"correlation_time", "T_c", "s", 1.0};
+  if (name == "quantisation")
+    return g ? Quantity{"quantisation", "Q", "µrad", 1e6}
+             : Quantity{"quantisation", "Q", "mm/s", 1e3};
+  if (name == "rate_ramp")
+    return g ? Quantity{"rate_ramp", "R", "deg/h²", rad_to_deg * 3600.0 * 3600.0}
+             : Quantity{"rate_ramp", "R", "m/s²/h", 3600.0};
+  return std::nullopt;
+}
+
+// The fitted model's own IEEE 952 bias instability: min of its AV on the cluster sizes m / 0.664,
+// interval by the delta method on ln B (held components, NaN in Cov(θ̂), count as fixed).
+void model_bias_instability(AxisCalibration& a, double z) {
+  const auto& fit = a.selection.fit;
+  std::vector<double> m(a.allan.m.begin(), a.allan.m.end());
+  a.model_bias_instability = a.model_bias_instability_low = a.model_bias_instability_high = kNaN;
+  if (m.empty()) return;
+  Eigen::MatrixXd J;
+  const Eigen::VectorXd av = fit.model.allan_variance(m, &J);
+  Eigen::Index k = 0;
+  if (!(av.minCoeff(&k) > 0.0) || !av.allFinite()) return;
+  const double sd = std::sqrt(av(k));
+  a.model_bias_instability = sd / kBiPlateau;
+  const auto p = fit.covariance.rows();
+  if (p != J.cols() || p == 0) return;
+  Eigen::MatrixXd cov = fit.covariance;
+  for (Eigen::Index i = 0; i < p; ++i)
+    for (Eigen::Index j = 0; j < p; ++j)
+      if (!std::isfinite(cov(i, j))) cov(i, j) = 0.0;
+  const Eigen::RowVectorXd g = J.row(k) / (2.0 * av(k));  // ∂ ln σ / ∂θ
+  const double var = (g * cov * g.transpose())(0, 0);
+  if (!(var > 0.0) || !std::isfinite(var)) return;
+  a.model_bias_instability_low = a.model_bias_instability * std::exp(-z * std::sqrt(var));
+  a.model_bias_instability_high = a.model_bias_instability * std::exp(z * std::sqrt(var));
+}
+
+void add_rows(const AxisCalibration& a, std::vector<DatasheetRow>& rows) {
+  const auto& fit = a.selection.fit;
+  auto readoff = [&](std::string_view name) -> std::optional<double> {
+    for (const auto& r : a.readoffs)
+      if (r.name == name) return r.value;
+    return std::nullopt;
+  };
+  auto gmwm_value = [&](std::string_view name, std::string_view code) -> std::optional<Interval> {
+    for (const auto& e : fit.engineering)
+      if (e.name == name && fit.model[e.component].code() == code)
+        return Interval{e.value, e.ci_low, e.ci_high};
+    return std::nullopt;
+  };
+  auto scaled = [](std::optional<Interval> v, double f) {
+    if (v) v->value *= f, v->low *= f, v->high *= f;
+    return v;
+  };
+  auto row = [&](std::string_view name, std::optional<Interval> g, std::optional<double> al) {
+    const auto q = datasheet_quantity(a.sensor, name);
+    DatasheetRow r{a.column, q->quantity, q->symbol, q->unit, scaled(g, q->factor), std::nullopt};
+    if (al) r.allan = *al * q->factor;
+    rows.push_back(std::move(r));
+  };
+  row("noise_density", gmwm_value("noise_density", "WN"), readoff("noise_density"));
+  std::optional<Interval> bi;
+  if (std::isfinite(a.model_bias_instability))
+    bi = Interval{a.model_bias_instability, a.model_bias_instability_low,
+                  a.model_bias_instability_high};
+  row("bias_instability", bi, readoff("bias_instability"));
+  row("rate_random_walk", gmwm_value("rate_random_walk", "RW"), readoff("rate_random_walk"));
+  if (auto q = gmwm_value("quantisation", "QN")) row("quantisation", q, std::nullopt);
+  if (auto r = gmwm_value("rate_ramp", "DR")) row("rate_ramp", r, std::nullopt);
+  // GM correlation times, shortest first.
+  std::vector<Interval> tc;
+  for (const auto& e : fit.engineering)
+    if (e.name == "correlation_time" && fit.model[e.component].code() == "GM")
+      tc.push_back({e.value, e.ci_low, e.ci_high});
+  std::sort(tc.begin(), tc.end(),
+            [](const Interval& x, const Interval& y) { return x.value < y.value; });
+  for (const auto& t : tc) row("correlation_time", t, std::nullopt);
+}
+
+AxisCalibration calibrate_axis(const AxisInput& in, const process::Model& maximal,
+                               const ImuCalibrationOptions& opt, std::size_t index) {
+  const auto t0 = std::chrono::steady_clock::now();
+  AxisCalibration a;
+  a.column = in.series.name;
+  a.sensor = in.sensor;
+  a.axis = in.axis;
+  a.unit = std::string(si_unit(in.sensor));
+  const double confidence = 1.0 - opt.select.fit.alpha;
+  if (opt.progress) opt.progress("allan", index, 0.0);
+  variance::AllanOptions ao;
+  ao.confidence = confidence;
+  a.allan = variance::allan_variance(in.series.samples, in.series.rate_hz, ao);
+  if (opt.progress) opt.progress("allan", index, 1.0);
+  AllanCurve curve;
+  curve.tau_s.assign(a.allan.tau_s.begin(), a.allan.tau_s.end());
+  curve.adev.assign(a.allan.deviation.begin(), a.allan.deviation.end());
+  curve.edf.assign(a.allan.edf.begin(), a.allan.edf.end());
+  a.readoffs = ieee952_readoffs(curve, a.unit);
+  a.slope_ranges = auto_slope_ranges(curve);
+  for (const auto& r : a.slope_ranges)
+    a.slopes.push_back(slope_estimate(std::span(&curve, 1), r, a.unit, confidence));
+  gmwm::SelectOptions so = opt.select;
+  if (opt.progress)
+    so.fit.progress = [&](std::string_view stage, double f) {
+      if (stage == "candidates") opt.progress("select", index, f);
+    };
+  a.selection = gmwm::select(in.series.view(), maximal, so);
+  model_bias_instability(a, normal_quantile(0.5 + 0.5 * confidence));
+  a.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return a;
+}
+
+}  // namespace
+
+ImuCalibration calibrate_imu(const std::vector<AxisInput>& axes,
+                             const ImuCalibrationOptions& options) {
+  if (axes.empty()) throw InvalidArgument("calibrate_imu: no gyro or accelerometer axis");
+  if (!options.maximal_per_axis.empty() && options.maximal_per_axis.size() != axes.size())
+    throw InvalidArgument(fmt::format("calibrate_imu: {} maximal models for {} axes",
+                                      options.maximal_per_axis.size(), axes.size()));
+  ImuCalibration c;
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    const auto& maximal =
+        options.maximal_per_axis.empty() ? options.maximal : options.maximal_per_axis[i];
+    try {
+      c.axes.push_back(calibrate_axis(axes[i], maximal, options, i));
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument("column '" + axes[i].series.name + "': " + e.what());
+    }
+  }
+  for (const auto& a : c.axes) add_rows(a, c.datasheet);
+  return c;
+}
+
+std::optional<io::KalibrImu> kalibr_export(const ImuCalibration& c) {
+  struct {
+    io::KalibrImu imu;
+  } k;
+  bool gyro = false, accel = false;
+  std::vector<std::string> folded, no_wn;
+  for (const auto& a : c.axes) {
+    const auto& fit = a.selection.fit;
+    double nd = 0.0, rw2 = 0.0;
+    bool has_wn = false;
+    for (const auto& e : fit.engineering) {
+      const std::string code(fit.model[e.component].code());
+      if (code == "WN" && e.name == "noise_density") nd = e.value, has_wn = true;
+      if (code == "RW" && e.name == "rate_random_walk") rw2 += e.value * e.value;
+      if (code == "GM" && e.name == "driving_psd") {
+        rw2 += e.value;
+        folded.push_back(a.column);
+      }
+    }
+    if (!has_wn) no_wn.push_back(a.column);
+    auto& imu = k.imu;
+    imu.update_rate = a.selection.fit.rate_hz;
+    if (a.sensor == Sensor::gyro) {
+      gyro = true;
+      imu.gyroscope_noise_density = std::max(imu.gyroscope_noise_density, nd);
+      imu.gyroscope_random_walk = std::max(imu.gyroscope_random_walk, std::sqrt(rw2));
+    } else {
+      accel = true;
+      imu.accelerometer_noise_density = std::max(imu.accelerometer_noise_density, nd);
+      imu.accelerometer_random_walk = std::max(imu.accelerometer_random_walk, std::sqrt(rw2));
+    }
+  }
+  if (!gyro || !accel) return std::nullopt;
+  folded.erase(std::unique(folded.begin(), folded.end()), folded.end());
+  k.imu.notes.push_back(
+      "From latent imu: each term is the largest over the three axes of a sensor.");
+  k.imu.notes.push_back(
+      "Kalibr's bias model is a random walk. The selected Gauss-Markov processes (bias "
+      "instability) are");
+  k.imu.notes.push_back(
+      "folded into it by their driving noise: random_walk = sqrt(K^2 + sum 2*beta*sigma2_gm), "
+      "exact for");
+  k.imu.notes.push_back("lags much shorter than their correlation times and conservative beyond.");
+  if (!folded.empty()) {
+    std::string s = "Folded Gauss-Markov processes of:";
+    for (const auto& f : folded) s += " " + f;
+    k.imu.notes.push_back(s);
+  }
+  k.imu.notes.push_back(
+      "Quantisation noise and drift, if selected, are not Kalibr terms: left out.");
+  if (!no_wn.empty()) {
+    std::string s = "No white noise selected (noise density 0) for:";
+    for (const auto& f : no_wn) s += " " + f;
+    k.imu.notes.push_back(s);
+  }
+  return k.imu;
+}
+
+}  // namespace latent::calibrate

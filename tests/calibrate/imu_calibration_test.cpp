@@ -1,0 +1,100 @@
+// calibrate_imu on simulated axes: the datasheet rows are the fit's engineering values in
+// datasheet units, the model's bias instability matches its own AD, Kalibr folds the GMs.
+#include "latent/calibrate/imu_calibration.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "latent/core/error.hpp"
+#include "latent/core/units.hpp"
+
+namespace latent::calibrate {
+namespace {
+
+AxisInput axis(const char* model, const char* name, Sensor s, char ax, std::uint64_t seed) {
+  auto m = process::Model::parse(model);
+  m.set_rate_hz(100);
+  AxisInput in;
+  in.series.samples.resize(1 << 16);
+  m.simulate(seed, in.series.samples);
+  in.series.rate_hz = 100;
+  in.series.name = name;
+  in.series.unit = std::string(si_unit(s));
+  in.sensor = s;
+  in.axis = ax;
+  return in;
+}
+
+const DatasheetRow* find(const ImuCalibration& c, const std::string& col, const std::string& q) {
+  for (const auto& r : c.datasheet)
+    if (r.column == col && r.quantity == q) return &r;
+  return nullptr;
+}
+
+TEST(ImuCalibration, DatasheetKalibrAndProgress) {
+  const std::vector<AxisInput> axes = {
+      axis("WN(1e-6)+GM(beta=0.05,sigma2_gm=1e-8)", "gx", Sensor::gyro, 'x', 1),
+      axis("WN(1e-4)+RW(1e-12)", "ax", Sensor::accel, 'x', 2)};
+  ImuCalibrationOptions opt;
+  opt.maximal = process::Model::parse("WN+RW+GM");
+  int calls = 0;
+  opt.progress = [&](std::string_view, std::size_t, double) { ++calls; };
+  const ImuCalibration c = calibrate_imu(axes, opt);
+  ASSERT_EQ(c.axes.size(), 2u);
+  EXPECT_GT(calls, 4);
+  for (const auto& a : c.axes) {
+    const auto& fit = a.selection.fit;
+    const bool gyro = a.sensor == Sensor::gyro;
+    // ARW / VRW: the fit's WN noise density × 60 (× 180/π for a gyro).
+    const auto* n = find(c, a.column, gyro ? "angle_random_walk" : "velocity_random_walk");
+    ASSERT_NE(n, nullptr);
+    double nd = std::nan("");
+    for (const auto& e : fit.engineering)
+      if (e.name == "noise_density" && fit.model[e.component].code() == "WN") nd = e.value;
+    const double k = gyro ? units::rad_to_deg * 60 : 60;
+    ASSERT_TRUE(n->gmwm);
+    EXPECT_DOUBLE_EQ(n->gmwm->value, nd * k);
+    EXPECT_LT(n->gmwm->low, n->gmwm->value);
+    EXPECT_GT(n->gmwm->high, n->gmwm->value);
+    ASSERT_TRUE(n->allan);
+    // The model's bias instability is its AD minimum over the octave τ / 0.664.
+    std::vector<double> m(a.allan.m.begin(), a.allan.m.end());
+    const Eigen::VectorXd av = fit.model.allan_variance(m);
+    EXPECT_NEAR(a.model_bias_instability, std::sqrt(av.minCoeff()) / 0.664,
+                1e-12 * a.model_bias_instability);
+    const auto* b = find(c, a.column, "bias_instability");
+    ASSERT_NE(b, nullptr);
+    EXPECT_EQ(b->unit, gyro ? "deg/h" : "µg");
+    EXPECT_NEAR(b->gmwm->value,
+                a.model_bias_instability * (gyro ? units::rad_to_deg * 3600 : 1e6 / units::g0),
+                1e-9 * b->gmwm->value);
+  }
+  // The gyro's GM is found and gets a correlation time near 1/β = 20 s.
+  const auto* tc = find(c, "gx", "correlation_time");
+  ASSERT_NE(tc, nullptr);
+  EXPECT_GT(tc->gmwm->value, 5.0);
+  EXPECT_LT(tc->gmwm->value, 80.0);
+  // Kalibr: noise density of the gyro's WN; its random walk is the folded GM: √(K² + 2βσ²_gm).
+  const auto kal = kalibr_export(c);
+  ASSERT_TRUE(kal);
+  const auto& gfit = c.axes[0].selection.fit;
+  double q = 0, k2 = 0;
+  for (const auto& e : gfit.engineering) {
+    if (e.name == "driving_psd") q += e.value;
+    if (e.name == "rate_random_walk" && gfit.model[e.component].code() == "RW")
+      k2 += e.value * e.value;
+  }
+  EXPECT_DOUBLE_EQ(kal->gyroscope_random_walk, std::sqrt(k2 + q));
+  EXPECT_DOUBLE_EQ(kal->update_rate, 100.0);
+  EXPECT_FALSE(kal->notes.empty());
+  // One sensor only: no Kalibr file.
+  ImuCalibration gyro_only;
+  gyro_only.axes.push_back(c.axes[0]);
+  EXPECT_FALSE(kalibr_export(gyro_only));
+  EXPECT_THROW(calibrate_imu({}, opt), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace latent::calibrate
