@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the embedded default: simulate a realistic 6-axis MEMS IMU at rest (100 Hz, 2^20 samples
-# ≈ 2.9 h), characterise it (Allan deviation, wavelet variance) and fit each axis's error model (GMWM).
-# Everything goes to out/demo/.
+# ≈ 2.9 h) and calibrate it in one command (`latent imu`): per axis the Allan deviation with intervals,
+# the IEEE 952 read-offs, the selection of a noise model among the 63 sub-models of QN+WN+RW+DR+3*GM and
+# its GMWM fit; one datasheet table; Kalibr imu.yaml, model files and summary.json in out/demo/calib/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -23,21 +24,11 @@ echo "== simulate (6 axes, 2^20 samples at 100 Hz)"
   --names gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z --units rad/s,rad/s,rad/s,m/s^2,m/s^2,m/s^2 \
   -o "$out/imu.csv"
 
-echo "== info"
-"$latent" info "$out/imu.csv" --rate 100
+echo "== Allan deviation of gyro_x with the Allan-slope estimates (ranges found automatically)"
+"$latent" allan "$out/imu.csv" --rate 100 --columns gyro_x --slopes auto
 
-echo "== Allan deviation (overlapping, octave, Greenhall EDF intervals)"
-"$latent" allan "$out/imu.csv" --rate 100 --columns gyro_x,accel_x
-"$latent" allan "$out/imu.csv" --rate 100 -q -o "$out/allan.csv"
+echo "== latent imu: the whole calibration"
+"$latent" imu "$out/imu.csv" --rate 100 -o "$out/calib"
 
-echo "== Haar wavelet variance, gyro_x"
-"$latent" wv "$out/imu.csv" --rate 100 --column gyro_x
-"$latent" wv "$out/imu.csv" --rate 100 --column gyro_x -q -o "$out/wv_gyro_x.json"
-
-if "$latent" fit --help >/dev/null 2>&1; then
-  echo "== GMWM fit of every axis"
-  "$latent" fit "$out/imu.csv" --rate 100 --model "WN+GM+RW" --model-out "$out/fitted_models.txt" \
-    -o "$out/fit.json"
-fi
-echo "== outputs in $out/"
-ls -l "$out"
+echo "== outputs in $out/calib/"
+ls -l "$out/calib"

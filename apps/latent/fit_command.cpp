@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 
 #include <fmt/core.h>
@@ -23,6 +24,7 @@
 #include "latent/statespace/em.hpp"
 #include "latent/statespace/mle.hpp"
 #include "model_arg.hpp"
+#include "progress_line.hpp"
 #include "text_table.hpp"
 
 namespace latent::cli {
@@ -40,6 +42,8 @@ struct FitArgs {
   bool pool = false;
   bool stationarity_test = false;
   int stationarity_replicates = 100;
+  // Progress of one column's estimation (stage, fraction), for the progress line; may be empty.
+  std::function<void(const std::string& column, std::string_view stage, double fraction)> progress;
 };
 
 void check_args(const FitArgs& a) {
@@ -81,6 +85,10 @@ ColumnFit fit_column(const Series& s, const FitArgs& a) {
   if (a.method == "gmwm") {
     gmwm::Options o = gmwm_options(a.g);
     o.use_start = with_start;
+    if (a.progress)
+      o.progress = [&a, name = s.name](std::string_view stage, double f) {
+        a.progress(name, stage, f);
+      };
     return from_gmwm(s, gmwm::fit(s.view(), model, o));
   }
   if (a.method == "mle") {
@@ -101,6 +109,10 @@ ColumnFit pooled_column(const std::vector<io::SeriesFile>& files, std::size_t c,
   for (std::size_t i = 0; i < files.size(); ++i) views.push_back(files[i].series[c].view());
   gmwm::PooledOptions o;
   o.fit = gmwm_options(a.g);
+  if (a.progress)
+    o.fit.progress = [&a, name = s0.name](std::string_view stage, double f) {
+      a.progress(name, stage, f);
+    };
   o.stationarity_test = a.stationarity_test;
   o.stationarity_replicates = a.stationarity_replicates;
   gmwm::PooledFit p;
@@ -228,11 +240,22 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
   std::vector<ColumnFit> fits(cols.size());
   std::vector<std::exception_ptr> errors(cols.size());
   std::mutex print_mutex;
-  // Columns are independent: fit them in parallel (each fit is deterministic given its seed).
+  // The bootstrap is the loop that takes long: a progress line for it (a terminal only).
+  ProgressLine progress(out.quiet);
+  FitArgs args = a;
+  if (progress.active() && a.g.ci == "bootstrap")
+    args.progress = [&progress, B = a.g.bootstrap_replicates](const std::string& column,
+                                                              std::string_view stage, double f) {
+      if (stage != "bootstrap") return;
+      progress.update("fit " + column + ": bootstrap", static_cast<std::size_t>(f * B + 0.5),
+                      static_cast<std::size_t>(B));
+    };
+    // Columns are independent: fit them in parallel (each fit is deterministic given its seed).
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t c = 0; c < cols.size(); ++c) {
     try {
-      fits[c] = a.pool ? pooled_column(files, c, in.paths, a) : fit_column(cols[c], a);
+      fits[c] = a.pool ? pooled_column(files, c, in.paths, args) : fit_column(cols[c], args);
+      progress.clear();
       std::lock_guard<std::mutex> lock(print_mutex);
       fmt::print(stderr, "latent: fitted '{}' ({} samples) by {} in {} s: {}\n", cols[c].name,
                  cols[c].size(), a.method, num(fits[c].elapsed_s, 3), fits[c].status_text());

@@ -74,6 +74,53 @@ void model_bias_instability(AxisCalibration& a, double z) {
   a.model_bias_instability_high = a.model_bias_instability * std::exp(z * std::sqrt(var));
 }
 
+}  // namespace
+
+WhiteNoise white_noise_density(const gmwm::Fit& fit, double confidence) {
+  WhiteNoise w;
+  const double f = fit.rate_hz;
+  const auto p = fit.theta.size();
+  Eigen::RowVectorXd grad = Eigen::RowVectorXd::Zero(p);  // ∂S/∂θ
+  double S = 0.0;
+  bool any = false;
+  for (std::size_t k = 0; k < fit.model.size(); ++k) {
+    const auto& c = fit.model[k];
+    const auto off = static_cast<Eigen::Index>(fit.model.parameter_offset(k));
+    const std::string code(c.code());
+    if (code == "WN") {
+      S += c.values()(0) / f;  // N² = σ²/f
+      grad(off) += 1.0 / f;
+      any = true;
+    } else if (code == "GM") {
+      const double beta = c.values()(0), s2 = c.values()(1);
+      if (!(beta > 0.0) || 1.0 / beta > 1.0 / f) continue;  // T_c > Δt: not white at τ ≥ Δt
+      S += 2.0 * s2 / beta;  // its low-frequency PSD q/β² = 2σ²_gm/β
+      grad(off) += -2.0 * s2 / (beta * beta);
+      grad(off + 1) += 2.0 / beta;
+      w.folded_gm.push_back(k);
+      any = true;
+    }
+  }
+  if (!any || !(S > 0.0)) return w;
+  w.value = std::sqrt(S);
+  w.found = true;
+  w.low = w.high = kNaN;
+  if (fit.covariance.rows() != p) return w;
+  Eigen::MatrixXd cov = fit.covariance;
+  for (Eigen::Index i = 0; i < p; ++i)
+    for (Eigen::Index j = 0; j < p; ++j)
+      if (!std::isfinite(cov(i, j))) cov(i, j) = 0.0;
+  const Eigen::RowVectorXd g = 0.5 * grad / S;  // ∂ ln N / ∂θ
+  const double var = (g * cov * g.transpose())(0, 0);
+  if (!(var > 0.0) || !std::isfinite(var)) return w;
+  const double z = normal_quantile(0.5 + 0.5 * confidence);
+  w.low = w.value * std::exp(-z * std::sqrt(var));
+  w.high = w.value * std::exp(z * std::sqrt(var));
+  return w;
+}
+
+namespace {
+
 void add_rows(const AxisCalibration& a, std::vector<DatasheetRow>& rows) {
   const auto& fit = a.selection.fit;
   auto readoff = [&](std::string_view name) -> std::optional<double> {
@@ -97,7 +144,10 @@ void add_rows(const AxisCalibration& a, std::vector<DatasheetRow>& rows) {
     if (al) r.allan = *al * q->factor;
     rows.push_back(std::move(r));
   };
-  row("noise_density", gmwm_value("noise_density", "WN"), readoff("noise_density"));
+  const WhiteNoise wn = white_noise_density(fit, 1.0 - fit.settings.alpha);
+  std::optional<Interval> nd;
+  if (wn.found) nd = Interval{wn.value, wn.low, wn.high};
+  row("noise_density", nd, readoff("noise_density"));
   std::optional<Interval> bi;
   if (std::isfinite(a.model_bias_instability))
     bi = Interval{a.model_bias_instability, a.model_bias_instability_low,
@@ -176,16 +226,19 @@ std::optional<io::KalibrImu> kalibr_export(const ImuCalibration& c) {
     io::KalibrImu imu;
   } k;
   bool gyro = false, accel = false;
-  std::vector<std::string> folded, no_wn;
+  std::vector<std::string> folded, no_wn, white_folded;
   for (const auto& a : c.axes) {
     const auto& fit = a.selection.fit;
-    double nd = 0.0, rw2 = 0.0;
-    bool has_wn = false;
+    double rw2 = 0.0;
+    const WhiteNoise wn = white_noise_density(fit, 1.0 - fit.settings.alpha);
+    const double nd = wn.found ? wn.value : 0.0;
+    const bool has_wn = wn.found;
+    if (!wn.folded_gm.empty()) white_folded.push_back(a.column);
     for (const auto& e : fit.engineering) {
       const std::string code(fit.model[e.component].code());
-      if (code == "WN" && e.name == "noise_density") nd = e.value, has_wn = true;
       if (code == "RW" && e.name == "rate_random_walk") rw2 += e.value * e.value;
-      if (code == "GM" && e.name == "driving_psd") {
+      if (code == "GM" && e.name == "driving_psd" &&
+          std::find(wn.folded_gm.begin(), wn.folded_gm.end(), e.component) == wn.folded_gm.end()) {
         rw2 += e.value;
         folded.push_back(a.column);
       }
@@ -217,6 +270,13 @@ std::optional<io::KalibrImu> kalibr_export(const ImuCalibration& c) {
   if (!folded.empty()) {
     std::string s = "Folded Gauss-Markov processes of:";
     for (const auto& f : folded) s += " " + f;
+    k.imu.notes.push_back(s);
+  }
+  if (!white_folded.empty()) {
+    k.imu.notes.push_back(
+        "Gauss-Markov processes faster than one sample interval are white noise on every scale:");
+    std::string s = "their density sqrt(2*sigma2_gm/beta) is in the noise density of:";
+    for (const auto& f : white_folded) s += " " + f;
     k.imu.notes.push_back(s);
   }
   k.imu.notes.push_back(

@@ -98,3 +98,40 @@ TEST(ImuCalibration, DatasheetKalibrAndProgress) {
 
 }  // namespace
 }  // namespace latent::calibrate
+
+namespace latent::calibrate {
+namespace {
+
+gmwm::Fit fit_of(const char* text) {
+  gmwm::Fit f;
+  f.model = process::Model::parse(text);
+  f.model.set_rate_hz(100);
+  f.rate_hz = 100;
+  f.theta = f.model.values();
+  const auto p = f.theta.size();
+  f.covariance = Eigen::MatrixXd::Zero(p, p);
+  return f;
+}
+
+TEST(ImuCalibration, AGmFasterThanOneSampleCountsAsWhiteNoise) {
+  // T_c = 5 ms < Δt = 10 ms: white on every Allan scale, density √(2σ²_gm/β).
+  auto f = fit_of("GM(beta=200,sigma2_gm=1e-4)+RW(gamma2=1e-12)");
+  auto w = white_noise_density(f, 0.95);
+  ASSERT_TRUE(w.found);
+  EXPECT_DOUBLE_EQ(w.value, std::sqrt(2e-4 / 200));
+  ASSERT_EQ(w.folded_gm.size(), 1u);
+  EXPECT_TRUE(std::isnan(w.low));  // a zero covariance gives no interval
+  // With a WN the densities add in power; its interval follows Cov(θ̂) by the delta method.
+  f = fit_of("WN(sigma2=1e-4)+GM(beta=200,sigma2_gm=1e-4)");
+  f.covariance(0, 0) = 1e-12;
+  w = white_noise_density(f, 0.95);
+  const double S = 1e-4 / 100 + 2e-4 / 200;
+  EXPECT_DOUBLE_EQ(w.value, std::sqrt(S));
+  const double sd = 0.5 * (1.0 / 100) / S * 1e-6;  // ∂ln N/∂σ²_WN · SE
+  EXPECT_NEAR(std::log(w.high / w.value), 1.959963984540054 * sd, 1e-9);
+  // T_c = 20 ms > Δt: a correlated process, not white noise.
+  EXPECT_FALSE(white_noise_density(fit_of("GM(beta=50,sigma2_gm=1e-4)"), 0.95).found);
+}
+
+}  // namespace
+}  // namespace latent::calibrate

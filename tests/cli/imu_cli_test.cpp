@@ -179,6 +179,13 @@ TEST_F(ImuCli, ProgressLineOnlyOnATerminalAndNotWithQuiet) {
       "select " + q("imu.csv") + " --rate 100 --columns gyro_x --model 'WN+RW+DR+2*GM'",
       dir.path());
   EXPECT_NE(sel.find("latent: select gyro_x: candidates"), std::string::npos) << sel;
+  // And fit for its bootstrap intervals.
+  const std::string fit =
+      stderr_on_a_terminal("fit " + q("imu.csv") +
+                               " --rate 100 --columns gyro_x --model WN+RW --ci bootstrap "
+                               "--bootstrap-replicates 50",
+                           dir.path());
+  EXPECT_NE(fit.find("latent: fit gyro_x: bootstrap 50/50"), std::string::npos) << fit;
 }
 
 }  // namespace

@@ -94,8 +94,23 @@ struct ImuCalibration {
 ImuCalibration calibrate_imu(const std::vector<AxisInput>& axes,
                              const ImuCalibrationOptions& options = {});
 
+// The white-noise density [unit/√Hz] of a fit on every τ ≥ Δt: the WN's √(σ²/f) together with every
+// GM whose correlation time is below one sample interval (its spectrum is flat up to β/2π > f/2π,
+// so on the Allan and wavelet scales it is white noise of density √(2σ²_gm/β); a MEMS IMU's
+// decimation filter makes one: ADIS16405 at 100 Hz, T_c ≈ 5 ms). Interval by the delta method on
+// ln N from Cov(θ̂) (held parameters fixed). `found` false when there is neither.
+struct WhiteNoise {
+  bool found = false;
+  double value = 0.0;
+  double low = 0.0;  // NaN without interval
+  double high = 0.0;
+  std::vector<std::size_t> folded_gm;  // component indices of the GMs counted as white
+};
+WhiteNoise white_noise_density(const gmwm::Fit& fit, double confidence);
+
 // Kalibr's four terms from the calibration (the largest over the axes of a sensor, MATHS §1.4).
-// Kalibr's bias model is a random walk: each selected Gauss–Markov is folded into it by its
+// Kalibr's noise density is white_noise_density(). Kalibr's bias model is a random walk: each other
+// selected Gauss–Markov is folded into it by its
 // driving noise (K² + Σ 2βσ²_gm, exact for lags ≪ T_c and conservative beyond), which the
 // file's notes explain; a sensor without a WN gets noise density 0 with a note. nullopt when the
 // calibration has no gyro or no accelerometer axis.
