@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs everything latent needs on Debian 12, from Debian's packages only.
-# Idempotent and quick when everything is already there (no apt-get update then).
+# Installs everything latent needs on Debian 12: Debian's packages, then the report's pinned
+# Vega builds from npm (web/package-lock.json, `npm ci`).
+# Idempotent and quick when everything is already there (no apt-get update, no npm run then).
 set -euo pipefail
 
 packages=(
@@ -10,7 +11,11 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang clang-14 libclang-rt-14-dev libfuzzer-14-dev clang-format
   python3 python3-numpy python3-matplotlib bc time
+  chromium
 )
+# npm for the report's Vega builds: Debian's nodejs + npm, unless a Node.js with npm is already
+# installed (e.g. NodeSource's nodejs, which bundles npm and conflicts with Debian's npm package).
+if ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -21,11 +26,21 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} Debian packages present"
-  exit 0
+else
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  echo "setup: installing ${missing[*]}"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "setup: installing ${missing[*]}"
-$SUDO apt-get update -q
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+# The report embeds vega, vega-lite and vega-embed at the versions of web/package-lock.json
+# (docs/report.md). npm ci again only when the lock file is newer than the installed tree.
+web="$(cd "$(dirname "$0")/.." && pwd)/web"
+if [ ! -f "$web/node_modules/.package-lock.json" ] ||
+   [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
+  echo "setup: npm ci --prefix web (vega, vega-lite, vega-embed)"
+  npm ci --prefix "$web" --no-audit --no-fund --loglevel=error
+else
+  echo "setup: web/node_modules up to date with web/package-lock.json"
+fi
