@@ -51,11 +51,45 @@ latent_module(variance DEPS latent::core)
 latent_module(gmwm DEPS latent::process latent::variance Ceres::ceres)
 latent_module(statespace DEPS latent::process fmt::fmt)
 latent_module(nav DEPS latent::statespace latent::io fmt::fmt)
+latent_module(report DEPS latent::core nlohmann_json::nlohmann_json)
+
+# The report inlines the pinned Vega, Vega-Lite and vega-embed builds (web/package-lock.json) and its
+# own page script and style (web/report.*): they are built into the library by the assembler's
+# .incbin (src/report/assets.cpp), so the binary needs nothing next to it at run time.
+set(LATENT_REPORT_ASSETS
+  VEGA "${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules/vega/build/vega.min.js"
+  VEGA_LITE "${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules/vega-lite/build/vega-lite.min.js"
+  VEGA_EMBED "${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules/vega-embed/build/vega-embed.min.js"
+  PAGE_JS "${CMAKE_CURRENT_SOURCE_DIR}/web/report.js"
+  PAGE_CSS "${CMAKE_CURRENT_SOURCE_DIR}/web/report.css")
+set(asset_files "")
+while(LATENT_REPORT_ASSETS)
+  list(POP_FRONT LATENT_REPORT_ASSETS key file)
+  if(NOT EXISTS "${file}")
+    message(FATAL_ERROR "latent report: '${file}' is missing. The report embeds the pinned Vega "
+      "builds from npm: run `npm ci --prefix web` (scripts/setup.sh does) and configure again.")
+  endif()
+  target_compile_definitions(latent_report PRIVATE "LATENT_REPORT_${key}_FILE=\"${file}\"")
+  list(APPEND asset_files "${file}")
+endwhile()
+# The versions installed (node_modules/<package>/package.json), printed in every report.
+foreach(pkg IN ITEMS vega vega-lite vega-embed)
+  file(READ "${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules/${pkg}/package.json" pkg_json)
+  string(JSON pkg_version GET "${pkg_json}" version)
+  string(TOUPPER "${pkg}" key)
+  string(REPLACE "-" "_" key "${key}")
+  target_compile_definitions(latent_report PRIVATE "LATENT_REPORT_${key}_VERSION=\"${pkg_version}\"")
+endforeach()
+target_compile_definitions(latent_report PRIVATE
+  "LATENT_REPORT_LATENT_VERSION=\"${PROJECT_VERSION}\"")
+# .incbin is invisible to the compiler's dependency scan: name the files so that a new `npm ci`
+# (or an edit of web/report.js) rebuilds the object.
+set_source_files_properties(src/report/assets.cpp PROPERTIES OBJECT_DEPENDS "${asset_files}")
 
 add_library(latent INTERFACE)
 add_library(latent::latent ALIAS latent)
 target_link_libraries(latent INTERFACE latent::core latent::io latent::process latent::variance
-  latent::gmwm latent::statespace latent::nav)
+  latent::gmwm latent::statespace latent::nav latent::report)
 
 add_subdirectory(apps/latent)
 latent_pch(latent_cli_lib cli ${LATENT_PCH_STD_HEADERS} ${LATENT_PCH_EIGEN_HEADERS} <fmt/format.h>
