@@ -13,6 +13,7 @@
 #include "exit_codes.hpp"
 #include "latent/core/error.hpp"
 #include "latent/io/atomic_file.hpp"
+#include "latent/report/report.hpp"
 #include "latent/variance/biweight.hpp"
 
 namespace latent::cli {
@@ -308,6 +309,24 @@ bool begin_run(const OutputArgs& o, std::vector<std::pair<std::string, std::stri
   outputs.insert(outputs.begin(), {"-o", o.output});
   check_output_paths(outputs, inputs);
   return true;
+}
+
+void add_report_option(CLI::App& cmd, std::string& report) {
+  cmd.add_option("--report", report,
+                 "Also write the interactive HTML report (.html, self-contained, opens offline; "
+                 "as `latent report` makes from the JSON)")
+      ->check(file_name());
+}
+
+void check_report_arg(const std::string& report) {
+  if (!report.empty() && report != "-" &&
+      std::filesystem::path(report).extension().string() != ".html")
+    throw UsageError("--report " + report + ": expected a file name ending in .html");
+}
+
+std::string report_html(const std::string& report, const nlohmann::json& result) {
+  if (report.empty()) return "";
+  return report::render_html(result);
 }
 
 void write_output(const std::string& path, const std::string& content) {

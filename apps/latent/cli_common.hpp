@@ -114,6 +114,13 @@ void add_efficiency_option(CLI::App& cmd, double& efficiency);
 // Writes `content` to `path` atomically, or to stdout for "-".
 void write_output(const std::string& path, const std::string& content);
 
+// --report FILE on the verbs whose result has a report (fit, select): the flag, its check (exit 1
+// unless FILE ends in .html; "-" is standard output), and the page built from the verb's JSON
+// result ("" when no --report was given). Built before any output is written, like the others.
+void add_report_option(CLI::App& cmd, std::string& report);
+void check_report_arg(const std::string& report);
+std::string report_html(const std::string& report, const nlohmann::json& result);
+
 // "(rad/s)²" from "rad/s", "unit²" when unknown.
 std::string squared_unit(const std::string& unit);
 std::string unit_or(const std::string& unit, const std::string& fallback = "unit");

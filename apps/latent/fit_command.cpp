@@ -36,6 +36,7 @@ struct FitArgs {
   std::string kalibr;
   std::string rostopic = "/imu0";
   std::string model_out;
+  std::string report;  // --report FILE.html
   bool strict = false;
   bool pool = false;
   bool stationarity_test = false;
@@ -49,6 +50,7 @@ void check_args(const FitArgs& a) {
       throw UsageError("--weights, --ci and --levels apply to --method gmwm only");
   }
   (void)gmwm_options(a.g);  // --levels
+  check_report_arg(a.report);
 }
 
 // The components' codes in canonical order ("GM,RW,WN"): the structure of a model, whatever the
@@ -115,7 +117,16 @@ ColumnFit pooled_column(const std::vector<io::SeriesFile>& files, std::size_t c,
   for (std::size_t i = 0; i < files.size(); ++i) {
     const auto& r = p.replicates[i];
     total += files[i].series[c].size();
+    // The replicate's own WV, for the report's overlay of the replicates with the pooled fit.
+    std::vector<double> tau, wv, lo, hi;
+    for (Eigen::Index l = 0; l < r.wv.scales.size(); ++l) {
+      tau.push_back(r.wv.scales[l] / r.rate_hz);
+      wv.push_back(r.wv.variance[l]);
+      lo.push_back(r.wv.ci_low[l]);
+      hi.push_back(r.wv.ci_high[l]);
+    }
     reps.push_back({{"file", paths[i]},
+                    {"wv", {{"scale_s", tau}, {"variance", wv}, {"ci_low", lo}, {"ci_high", hi}}},
                     {"n", files[i].series[c].size()},
                     {"objective_at_pooled", p.replicate_objectives[i]},
                     {"alone",
@@ -219,7 +230,10 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
   std::vector<std::string> inputs = in.paths;
   for (const auto* arg : {&a.model, &a.start})
     for (const auto& file : model_arg_files(*arg)) inputs.push_back(file);
-  if (!begin_run(out, {{"--model-out", a.model_out}, {"--kalibr", a.kalibr}}, inputs)) return;
+  if (!begin_run(out,
+                 {{"--model-out", a.model_out}, {"--kalibr", a.kalibr}, {"--report", a.report}},
+                 inputs))
+    return;
   // Parse the model once up front so that a bad model text fails before any reading.
   if (a.model.empty() || a.model[0] != '@') (void)parse_model_text(a.model);
   if (!a.start.empty() && a.start[0] != '@') (void)parse_model_text(a.start);
@@ -265,7 +279,9 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
       model_text += (fits.size() > 1 ? cols[c].name + ": " : "") + fits[c].model_text + "\n";
   }
   if (failure.empty() && !a.kalibr.empty()) kalibr_yaml = kalibr_text(a, cols, fits);
+  const std::string html = failure.empty() ? report_html(a.report, j) : "";
   if (!model_text.empty()) write_output(a.model_out, model_text);
+  if (!html.empty()) write_output(a.report, html);
   if (!kalibr_yaml.empty()) write_output(a.kalibr, kalibr_yaml);
   auto csv = [&] { return fits_csv(fits); };
   auto table = [&] {
@@ -322,6 +338,7 @@ void register_fit_command(CLI::App& app) {
   cmd->add_option("--model-out", a->model_out,
                   "Write the fitted model text (accepted by simulate --model @FILE)")
       ->check(file_name());
+  add_report_option(*cmd, a->report);
   cmd->add_flag(
       "--strict", a->strict,
       "Grade the fits in the exit code: 0 only if every column is ok, 4 if a parameter "

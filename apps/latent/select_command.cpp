@@ -26,6 +26,7 @@ struct SelectArgs {
   std::string optimism = "asymptotic";
   int optimism_replicates = 100;
   std::string model_out;
+  std::string report;  // --report FILE.html
   bool pool = false;
 };
 
@@ -184,7 +185,8 @@ void run(const InputArgs& in, const SelectArgs& a, const OutputArgs& out) {
     throw UsageError("--pool: one input file; expected two or more recordings of the sensor");
   std::vector<std::string> inputs = in.paths;
   for (const auto& file : model_arg_files(a.model)) inputs.push_back(file);
-  if (!begin_run(out, {{"--model-out", a.model_out}}, inputs)) return;
+  check_report_arg(a.report);
+  if (!begin_run(out, {{"--model-out", a.model_out}, {"--report", a.report}}, inputs)) return;
   if (a.model.empty() || a.model[0] != '@') {
     const auto maximal = parse_model_text(a.model);
     (void)gmwm::sub_models(maximal);  // a single component or too many candidates: exit 2 now
@@ -231,6 +233,7 @@ void run(const InputArgs& in, const SelectArgs& a, const OutputArgs& out) {
       failure = "column '" + cols[c].name + "': selected " +
                 sel[c].candidates[sel[c].selected].text + ": " + sel[c].fit.status_text();
   }
+  const std::string html = failure.empty() ? report_html(a.report, j) : "";
   if (failure.empty() && !a.model_out.empty()) {
     std::string text = "# selected by latent select --model \"" + a.model + "\" --criterion " +
                        a.criterion + " on " + in.path + "\n";
@@ -238,6 +241,7 @@ void run(const InputArgs& in, const SelectArgs& a, const OutputArgs& out) {
       text += (cols.size() > 1 ? cols[c].name + ": " : "") + sel[c].fit.model_text + "\n";
     write_output(a.model_out, text);
   }
+  if (!html.empty()) write_output(a.report, html);
   auto csv = [&] { return selections_csv(cols, sel); };
   auto table = [&] {
     for (std::size_t c = 0; c < cols.size(); ++c) {
@@ -283,6 +287,7 @@ void register_select_command(CLI::App& app) {
                   "Write the selected fitted model per column (accepted by fit/simulate --model "
                   "@FILE and kf)")
       ->check(file_name());
+  add_report_option(*cmd, a->report);
   cmd->add_flag("--pool", a->pool,
                 "Several recordings of one sensor: rank by cross-validation over splits of the "
                 "recordings (CV-WVIC) and fit the selected model to all of them (MGMWM)");
