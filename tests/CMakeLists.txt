@@ -53,7 +53,7 @@ function(latent_module_tests module)
   endforeach()
 endfunction()
 
-foreach(module IN ITEMS core io process variance gmwm statespace nav cli)
+foreach(module IN ITEMS core io process variance gmwm statespace nav cli report)
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${module})
     latent_module_tests(${module})
   endif()
@@ -68,7 +68,7 @@ if(TARGET test_nav)
 endif()
 
 # The CLI tests run the real `latent` binary on real files.
-foreach(exe IN ITEMS test_cli test_cli_reference)
+foreach(exe IN ITEMS test_cli test_cli_reference test_report)
   if(TARGET ${exe})
     target_compile_definitions(${exe} PRIVATE LATENT_CLI_PATH="$<TARGET_FILE:latent_cli>")
     add_dependencies(${exe} latent_cli)

@@ -1,5 +1,5 @@
 // The page script of a latent report (inlined by src/report/html.cpp before the Vega builds).
-// It embeds every chart of the page (specs in <script id="latent-charts" type="application/json">)
+// It embeds every chart of the page (specs in the JSON script element #latent-charts)
 // with Vega's AST interpreter (the page's Content-Security-Policy forbids eval), and when all are
 // done records the outcome on <body>, for people (a note under a chart that failed) and for the
 // headless-browser test:

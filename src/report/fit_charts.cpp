@@ -110,8 +110,16 @@ json wv_chart(const Wv& w, const std::string& unit) {
   ys.insert(ys.end(), w.lo.begin(), w.lo.end());
   ys.insert(ys.end(), w.hi.begin(), w.hi.end());
   ys.insert(ys.end(), w.fitted.begin(), w.fitted.end());
-  for (const auto& c : w.components) ys.insert(ys.end(), c.begin(), c.end());
-  const json yt = decades(ys);
+  // The y range is the estimate's (with its band and the fitted total) down to two decades below
+  // it: a component far below everything else would squash the chart (it is clipped instead).
+  double ylo = INFINITY, yhi = 0;
+  for (double v : ys)
+    if (positive(v)) {
+      ylo = std::min(ylo, v);
+      yhi = std::max(yhi, v);
+    }
+  const json yt = yhi > 0 ? decades({ylo / 100, yhi * 2}) : json::array();
+  const json y_domain = yhi > 0 ? json::array({ylo / 100, yhi * 2}) : json();
   const std::string u2 = squared_unit(unit);
   json levels = json::array(), band = json::array(), total = json::array(), parts = json::array();
   for (std::size_t l = 0; l < w.tau.size(); ++l) {
@@ -198,6 +206,8 @@ json wv_chart(const Wv& w, const std::string& unit) {
                quantity("ci_high", "CI high [" + u2 + "]"),
                quantity("fitted", "fitted [" + u2 + "]"),
                {{"field", "fitted_level"}, {"type", "nominal"}, {"title", "in the fit"}}})}}}});
+  if (!y_domain.is_null())
+    for (auto& layer : layers) layer["encoding"]["y"]["scale"]["domain"] = y_domain;
   return {{"width", 560},
           {"height", 360},
           {"title", {{"text", "Haar wavelet variance and the fitted model"}, {"anchor", "start"}}},
