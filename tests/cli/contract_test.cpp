@@ -745,5 +745,60 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // header + 2 intervals
 }
 
+// Issue 12: latent report and --report on fit and select (same contract as above).
+TEST_F(CliContract, ReportBadInputsGiveTheirExitCodeMessageAndNoFile) {
+  const auto fit = run_cli(
+      "fit " + path("w.csv") + " --rate 1 --model WN -q -o " + path("fit.json"), scratch_->path());
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  fs::copy_file(*data_ / "fit.json", *data_ / "fit_as.html");
+  write_text(*data_ / "bad.json", "{\n  \"columns\": [1,\n}\n");
+  write_text(*data_ / "empty.json", "");
+  write_text(*data_ / "array.json", "[1, 2]\n");
+  write_text(*data_ / "shape.json", "{\"columns\": [{\"column\": \"x\", \"wv\": 3}]}\n");
+  write_text(*data_ / "cmd.json", "{\"command\": \"wv\", \"columns\": []}\n");
+  fs::create_directory(*data_ / "calib_bad");
+  write_text(*data_ / "calib_bad" / "summary.json", "{\"command\": \"imu\", \"axes\": []}\n");
+  const std::vector<Case> cases = {
+      {"12", "report {nosuch.json} -o {new.html}", 2, "input"},
+      {"12", "report {nosuch.json} -o {new.html}", 2, "No such file or directory"},
+      {"12", "report {adir} -o {new.html}", 2, "is a directory without summary.json"},
+      {"12", "report {bad.json} -o {new.html}", 2, "bad.json': not valid JSON at line 3, column 1"},
+      {"12", "report {empty.json} -o {new.html}", 2, "not valid JSON at line 1, column 1"},
+      {"12", "report {array.json} -o {new.html}", 2, "report: /: expected a JSON object"},
+      {"12", "report {shape.json} -o {new.html}", 2, "shape.json': report: /columns/0/"},
+      {"12", "report {cmd.json} -o {new.html}", 2, "/command: is 'wv', expected 'fit', 'select'"},
+      {"12", "report {calib_bad} -o {new.html}", 2, "summary.json': report: /datasheet: missing"},
+      {"12", "report {fit.json} -o {new.json}", 1, "expected a file name ending in .html"},
+      {"12", "report {fit.json} -o {adir}/", 1, "expected a file name ending in .html"},
+      {"12", "report {fit.json} -o ''", 1, "empty file name"},
+      {"12", "report {fit.json}", 1, "--output is required"},
+      {"12", "report {fit_as.html} -o {fit_as.html}", 2, "is the input file"},
+      {"12", "report {fit.json} -o {nodir}/r.html", 2, "does not exist"},
+      {"12", "fit {w.csv} --rate 1 --model WN --report {new.json}", 1,
+       "--report " + (*data_ / "new.json").string() + ": expected a file name ending in .html"},
+      {"12", "fit {w.csv} --rate 1 --model WN --model-out {new.html} --report {new.html}", 1,
+       "are the same file"},
+      {"12", "fit {w.csv} --rate 1 --model WN --kalibr {new.html} --report {new.html}", 1,
+       "are the same file"},
+      {"12", "fit {const.csv} --rate 1 --model WN --report {new.html}", 2, "constant"},
+      {"12", "select {w.csv} --rate 1 --model WN+RW --report {new.csv}", 1,
+       "expected a file name ending in .html"},
+      {"12", "select {w.csv} --rate 1 --model WN --report {new.html}", 2, "expected at least two"},
+  };
+  for (const auto& c : cases) check(c);
+  // And the good ones write exactly their page.
+  const auto before = snapshot(data_->path());
+  auto r = run_cli("report " + path("fit.json") + " -o " + path("r.html"), scratch_->path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(changed_names(before, snapshot(data_->path())), "r.html (created) ");
+  EXPECT_TRUE(read_file(*data_ / "r.html").starts_with("<!DOCTYPE html>"));
+  r = run_cli("fit " + path("w.csv") + " --rate 1 --model WN -q --report " + path("f.html"),
+              scratch_->path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_file(*data_ / "f.html"), read_file(*data_ / "r.html"));
+  fs::remove(*data_ / "r.html");
+  fs::remove(*data_ / "f.html");
+}
+
 }  // namespace
 }  // namespace latent::testing
