@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -52,26 +53,46 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-// nlohmann's parse error gives a byte offset: turned into the line and column of the file.
+// Line and column (1-based) of byte offset `at` of `text`.
+std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::size_t at) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < at && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+// nlohmann's parse error gives a byte offset: turned into the line and column of the file. A
+// number beyond double ("1e999") is its out_of_range error, located by the number's text.
 nlohmann::json parse_json(const std::string& path, const std::string& text) {
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < at; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
+    const auto [line, column] = line_column(text, e.byte == 0 ? 0 : e.byte - 1);
     std::string reason = e.what();
     const std::size_t colon = reason.find(": ", reason.find("parse error"));
     if (colon != std::string::npos) reason = reason.substr(colon + 2);
     throw IoError(fmt::format("input '{}': not valid JSON at line {}, column {}: {}", path, line,
                               column, reason));
+  } catch (const nlohmann::json::out_of_range& e) {
+    const std::string what = e.what();
+    const std::size_t q = what.find('\'');
+    const std::string number =
+        q == std::string::npos ? "" : what.substr(q + 1, what.find('\'', q + 1) - q - 1);
+    const std::size_t at = number.empty() ? std::string::npos : text.find(number);
+    if (at == std::string::npos)
+      throw IoError(
+          fmt::format("input '{}': not valid JSON: a number beyond double precision", path));
+    const auto [line, column] = line_column(text, at);
+    throw IoError(fmt::format(
+        "input '{}': not valid JSON at line {}, column {}: the number {} is beyond double "
+        "precision",
+        path, line, column, number));
   }
 }
 

@@ -753,6 +753,7 @@ TEST_F(CliContract, ReportBadInputsGiveTheirExitCodeMessageAndNoFile) {
   fs::copy_file(*data_ / "fit.json", *data_ / "fit_as.html");
   write_text(*data_ / "bad.json", "{\n  \"columns\": [1,\n}\n");
   write_text(*data_ / "empty.json", "");
+  write_text(*data_ / "huge.json", "{\"columns\": [\n  1e999]}\n");
   write_text(*data_ / "array.json", "[1, 2]\n");
   write_text(*data_ / "shape.json", "{\"columns\": [{\"column\": \"x\", \"wv\": 3}]}\n");
   write_text(*data_ / "cmd.json", "{\"command\": \"wv\", \"columns\": []}\n");
@@ -764,6 +765,8 @@ TEST_F(CliContract, ReportBadInputsGiveTheirExitCodeMessageAndNoFile) {
       {"12", "report {adir} -o {new.html}", 2, "is a directory without summary.json"},
       {"12", "report {bad.json} -o {new.html}", 2, "bad.json': not valid JSON at line 3, column 1"},
       {"12", "report {empty.json} -o {new.html}", 2, "not valid JSON at line 1, column 1"},
+      {"12", "report {huge.json} -o {new.html}", 2,
+       "not valid JSON at line 2, column 3: the number 1e999 is beyond double precision"},
       {"12", "report {array.json} -o {new.html}", 2, "report: /: expected a JSON object"},
       {"12", "report {shape.json} -o {new.html}", 2, "shape.json': report: /columns/0/"},
       {"12", "report {cmd.json} -o {new.html}", 2, "/command: is 'wv', expected 'fit', 'select'"},
