@@ -319,8 +319,8 @@ void add_report_option(CLI::App& cmd, std::string& report) {
 }
 
 void check_report_arg(const std::string& report) {
-  if (!report.empty() && report != "-" &&
-      std::filesystem::path(report).extension().string() != ".html")
+  // Not "-": the table goes to standard output too.
+  if (!report.empty() && std::filesystem::path(report).extension().string() != ".html")
     throw UsageError("--report " + report + ": expected a file name ending in .html");
 }
 

@@ -115,7 +115,7 @@ void add_efficiency_option(CLI::App& cmd, double& efficiency);
 void write_output(const std::string& path, const std::string& content);
 
 // --report FILE on the verbs whose result has a report (fit, select): the flag, its check (exit 1
-// unless FILE ends in .html; "-" is standard output), and the page built from the verb's JSON
+// unless FILE ends in .html), and the page built from the verb's JSON
 // result ("" when no --report was given). Built before any output is written, like the others.
 void add_report_option(CLI::App& cmd, std::string& report);
 void check_report_arg(const std::string& report);

@@ -214,7 +214,8 @@ json wv_chart(const Wv& w, const std::string& unit) {
           {"layer", layers}};
 }
 
-json residual_chart(const Wv& w, const std::vector<double>& sd) {
+json residual_chart(const Wv& w, const std::vector<double>& sd, const std::string& unit) {
+  const std::string u2 = squared_unit(unit);
   const json xt = decades(w.tau);
   json rows = json::array();
   for (std::size_t l = 0; l < w.tau.size(); ++l) {
@@ -252,9 +253,9 @@ json residual_chart(const Wv& w, const std::vector<double>& sd) {
          {"tooltip", json::array({{{"field", "level"}, {"type", "ordinal"}, {"title", "level"}},
                                   quantity("tau", "τ [s]", ".4~g"),
                                   quantity("z", "standardised residual", ".3f"),
-                                  quantity("wv", "WV"),
-                                  quantity("fitted", "fitted"),
-                                  quantity("sd", "sd of the WV")})}}},
+                                  quantity("wv", "WV [" + u2 + "]"),
+                                  quantity("fitted", "fitted [" + u2 + "]"),
+                                  quantity("sd", "sd of the WV [" + u2 + "]")})}}},
        {"params", json::array({zoom_param()})}});
   return {{"width", 560},
           {"height", 200},
@@ -390,7 +391,7 @@ void add_fit_blocks(Section& section, const Node& fit, const std::string& unit) 
          "confidence band, the fitted total (red) and each component (dashed)."});
     const auto sd = level_sd(fit, w);
     section.blocks.push_back(
-        {"", residual_chart(w, sd),
+        {"", residual_chart(w, sd, unit),
          "(WV − fitted) / sd per fitted level, sd from the WV covariance: most within ±2 when "
          "the model fits."});
     if (fit.has("pooled"))

@@ -162,8 +162,9 @@ TEST_F(ReportInBrowser, SelectAndImuPagesRenderEveryChartOffline) {
   expect_rendered("imu.html", 24);
 }
 
-// The checks can fail: a page that tries to load an image from the network (blocked by the CSP)
-// and one whose chart cannot be drawn are both caught.
+// The checks can fail: a page that makes a network request (blocked by the CSP) and one whose
+// chart cannot be drawn are both caught. (The request is made by a script: an <img> in the markup
+// is found by Chromium's preload scanner and blocked before the page script can listen.)
 TEST_F(ReportInBrowser, BlockedRequestsAndBrokenChartsAreCaught) {
   fs::create_directory(dir_ / "calib");
   fs::copy_file(fs::path(LATENT_SOURCE_DIR) / "tests/report/data/imu_summary.json",
@@ -171,7 +172,8 @@ TEST_F(ReportInBrowser, BlockedRequestsAndBrokenChartsAreCaught) {
   make("report calib -o imu.html");
   std::string html = read_all(dir_ / "imu.html");
   std::string fetching = html;
-  fetching.insert(fetching.find("<h1>"), "<img src=\"http://example.com/x.png\">");
+  fetching.insert(fetching.find("<h1>"),
+                  "<script>fetch(\"http://example.com/x.json\").catch(function (e) {});</script>");
   std::ofstream(dir_ / "fetching.html", std::ios::binary) << fetching;
   Rendered r = open("fetching.html");
   EXPECT_NE(r.body.at("data-errors"), "0");
