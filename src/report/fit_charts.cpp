@@ -229,18 +229,26 @@ json residual_chart(const Wv& w, const std::vector<double>& sd, const std::strin
                     {"fitted", w.fitted[l]},
                     {"sd", sd[l]}});
   }
+  // At least ±3, so that the ±2 lines are inside the frame.
+  double zlo = -3, zhi = 3;
+  for (const auto& r : rows) {
+    zlo = std::min(zlo, r["z"].get<double>() - 0.5);
+    zhi = std::max(zhi, r["z"].get<double>() + 0.5);
+  }
   const json x = tau_axis(xt);
   const json y = {{"field", "z"},
                   {"type", "quantitative"},
-                  {"title", "standardised residual (WV − fitted) / sd"}};
+                  {"title", "standardised residual (WV − fitted) / sd"},
+                  {"scale", {{"domain", json::array({zlo, zhi})}, {"nice", true}}}};
+  const json y_ref = {{"field", "y"}, {"type", "quantitative"}, {"scale", y["scale"]}};
   json layers = json::array();
   layers.push_back({{"data", {{"values", json::array({{{"y", 0}}})}}},
                     {"mark", {{"type", "rule"}, {"color", "#9aa1ad"}}},
-                    {"encoding", {{"y", {{"field", "y"}, {"type", "quantitative"}}}}}});
+                    {"encoding", {{"y", y_ref}}}});
   layers.push_back(
       {{"data", {{"values", json::array({{{"y", 2}}, {{"y", -2}}})}}},
        {"mark", {{"type", "rule"}, {"color", "#9aa1ad"}, {"strokeDash", json::array({4, 4})}}},
-       {"encoding", {{"y", {{"field", "y"}, {"type", "quantitative"}}}}}});
+       {"encoding", {{"y", y_ref}}}});
   layers.push_back({{"data", {{"values", rows}}},
                     {"mark", {{"type", "rule"}, {"color", kEstimate}, {"strokeWidth", 1.5}}},
                     {"encoding", {{"x", x}, {"y", y}, {"y2", {{"datum", 0}}}}}});
