@@ -86,6 +86,7 @@ calibrate::AxisInput si_axis(const Series& s, const calibrate::ImuAxis& ax, cons
 void run(InputArgs in, const ImuArgs& a) {
   if (a.json && a.csv) throw UsageError("--json and --csv exclude each other");
   if (a.out_dir == "-") throw UsageError("-o -: expected a directory for the calibration files");
+  check_report_arg(a.report);
   gmwm::SelectOptions so;
   so.fit = gmwm_options(a.g);  // --levels (exit 1)
   so.criterion = a.criterion == "wvic" ? gmwm::Criterion::wvic : gmwm::Criterion::smallest_adequate;
@@ -96,7 +97,10 @@ void run(InputArgs in, const ImuArgs& a) {
     throw InvalidArgument("-o " + a.out_dir + ": exists and is not a directory");
   // A directory that does not exist yet is created on success; none of its files can be an input.
   const bool dir_exists = !a.out_dir.empty() && fs::exists(a.out_dir);
-  if (dir_exists) check_output_paths(fixed_output_files(a), inputs);
+  auto fixed = fixed_output_files(a);
+  if (!dir_exists) fixed.clear();
+  fixed.emplace_back("--report", a.report);
+  check_output_paths(fixed, inputs);
   if (a.model.empty() || a.model[0] != '@')
     (void)gmwm::sub_models(parse_model_text(a.model));  // exit 2 before reading the file
 
@@ -123,7 +127,10 @@ void run(InputArgs in, const ImuArgs& a) {
     opt.maximal_per_axis.push_back(parse_model_arg(a.model, inputs_si.back().series.name));
   }
   const Plan plan = output_plan(a, inputs_si);
-  if (dir_exists) check_output_paths(plan.outputs, inputs);
+  auto planned = plan.outputs;
+  if (!dir_exists) planned.clear();
+  planned.emplace_back("--report", a.report);
+  check_output_paths(planned, inputs);
   const double read_s = seconds_since(t0);
 
   ProgressLine progress(a.quiet);
@@ -152,7 +159,10 @@ void run(InputArgs in, const ImuArgs& a) {
                             ax.selection.fit.status == Status::numerical_failure))
       failure = "column '" + ax.column + "': the selected model's fit: " + ax.selection.fit.message;
   const auto t2 = std::chrono::steady_clock::now();
-  if (failure.empty() && !a.out_dir.empty()) write_files(plan, result);
+  if (failure.empty()) {
+    write_files(plan, result);
+    if (!a.report.empty()) write_output(a.report, result.report_html);
+  }
   const double write_s = seconds_since(t2);
   print_result(a, result);
   fmt::print(stderr,
@@ -161,7 +171,9 @@ void run(InputArgs in, const ImuArgs& a) {
              cal.axes.size(), in.path, file.series.front().size(),
              num(file.series.front().rate_hz, 8), num(read_s, 3), num(estimate_s, 3),
              num(write_s, 3), num(seconds_since(t0), 3),
-             a.out_dir.empty() || !failure.empty() ? "" : " → " + a.out_dir);
+             a.out_dir.empty() || !failure.empty()
+                 ? ""
+                 : " → " + a.out_dir + "; open " + (fs::path(a.out_dir) / "report.html").string());
   if (!failure.empty()) throw EstimationFailed(failure);
 }
 
@@ -204,6 +216,7 @@ void register_imu_command(CLI::App& app) {
                   "Directory for summary.json, summary.csv, imu.yaml and the model files "
                   "(created if missing; files written only on success)")
       ->check(file_name());
+  add_report_option(*cmd, a->report);
   cmd->add_flag("--json", a->json, "Print summary.json on stdout instead of the table");
   cmd->add_flag("--csv", a->csv, "Print summary.csv (the datasheet table) on stdout");
   cmd->add_flag("-q,--quiet", a->quiet, "No table and no progress line on the terminal");

@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "latent/core/error.hpp"
 #include "latent/io/kalibr.hpp"
+#include "latent/report/report.hpp"
 #include "select_report.hpp"
 #include "text_table.hpp"
 
@@ -100,8 +101,8 @@ std::string model_file_name(const std::string& column) {
 std::vector<std::pair<std::string, std::string>> fixed_output_files(const ImuArgs& a) {
   if (a.out_dir.empty()) return {};
   std::vector<std::pair<std::string, std::string>> out;
-  for (const char* f :
-       {"summary.json", "summary.csv", "imu.yaml", "gyro_models.txt", "accel_models.txt"})
+  for (const char* f : {"summary.json", "summary.csv", "imu.yaml", "gyro_models.txt",
+                        "accel_models.txt", "report.html"})
     out.emplace_back("-o", (fs::path(a.out_dir) / f).string());
   return out;
 }
@@ -188,10 +189,15 @@ ImuResult make_result(const ImuArgs& a, const std::string& path, const io::Serie
   r.csv = datasheet_csv(cal.datasheet);
   r.files.emplace_back("summary.csv", r.csv);
   r.files.emplace_back("summary.json", j.dump(2) + "\n");
+  if (!a.out_dir.empty() || !a.report.empty()) {
+    r.report_html = report::render_html(j);
+    r.files.emplace_back("report.html", r.report_html);
+  }
   return r;
 }
 
 void write_files(const Plan& plan, const ImuResult& r) {
+  if (plan.dir.empty()) return;
   const fs::path dir(plan.dir);
   std::error_code ec;
   fs::create_directories(dir, ec);

@@ -21,6 +21,7 @@ struct ImuArgs {
   GmwmArgs g;
   std::string rostopic = "/imu0";
   std::string out_dir;  // -o DIR
+  std::string report;   // --report FILE.html (besides DIR/report.html)
   bool json = false, csv = false, quiet = false;
 };
 
@@ -39,6 +40,7 @@ struct ImuResult {
   nlohmann::json summary;                                  // summary.json
   std::string csv;                                         // summary.csv
   std::vector<std::pair<std::string, std::string>> files;  // name in the directory → content
+  std::string report_html;                                 // the report page
   std::vector<std::string> notes;                          // printed under the table
 };
 
