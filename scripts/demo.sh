@@ -32,3 +32,4 @@ echo "== latent imu: the whole calibration"
 
 echo "== outputs in $out/calib/"
 ls -l "$out/calib"
+echo "== open $out/calib/report.html in a browser (self-contained, works offline)"

@@ -9,6 +9,7 @@
 #include "latent/calibrate/allan_slope.hpp"
 #include "latent/core/error.hpp"
 #include "latent/variance/allan_variance.hpp"
+#include "slope_json.hpp"
 #include "text_table.hpp"
 
 namespace latent::cli {
@@ -83,21 +84,6 @@ SlopeResults slope_results(const AllanArgs& a, const std::vector<variance::Allan
       out.pooled.push_back(calibrate::slope_estimate(curves, r, series[0].unit, a.confidence));
   }
   return out;
-}
-
-nlohmann::json slope_json(const calibrate::SlopeEstimate& e) {
-  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  return {{"term", std::string(calibrate::to_string(e.range.term))},
-          {"first", e.range.first},
-          {"last", e.range.last},
-          {"name", e.name},
-          {"symbol", e.symbol},
-          {"unit", e.unit},
-          {"value", e.value},
-          {"ci_low", finite(e.ci_low)},
-          {"ci_high", finite(e.ci_high)},
-          {"axes", e.axes},
-          {"points", e.points}};
 }
 
 void print_slopes(const std::string& title, const std::vector<calibrate::SlopeEstimate>& e,

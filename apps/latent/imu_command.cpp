@@ -166,9 +166,9 @@ void run(InputArgs in, const ImuArgs& a) {
   const double write_s = seconds_since(t2);
   print_result(a, result);
   fmt::print(stderr,
-             "latent: calibrated {} axes of {} ({} samples at {} Hz): read {} s, Allan + "
+             "latent: calibrated {} ax{}s of {} ({} samples at {} Hz): read {} s, Allan + "
              "selection {} s, write {} s, total {} s{}\n",
-             cal.axes.size(), in.path, file.series.front().size(),
+             cal.axes.size(), cal.axes.size() == 1 ? "i" : "e", in.path, file.series.front().size(),
              num(file.series.front().rate_hz, 8), num(read_s, 3), num(estimate_s, 3),
              num(write_s, 3), num(seconds_since(t0), 3),
              a.out_dir.empty() || !failure.empty()

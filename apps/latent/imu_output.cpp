@@ -10,6 +10,7 @@
 #include "latent/io/kalibr.hpp"
 #include "latent/report/report.hpp"
 #include "select_report.hpp"
+#include "slope_json.hpp"
 #include "text_table.hpp"
 
 namespace latent::cli {
@@ -36,18 +37,6 @@ nlohmann::json allan_json(const variance::AllanResult& r) {
 nlohmann::json readoff_json(const calibrate::Readoff& r) {
   return {{"symbol", r.symbol}, {"name", r.name},   {"unit", r.unit},  {"tau_s", r.tau_s},
           {"adev", r.adev},     {"slope", r.slope}, {"value", r.value}};
-}
-
-nlohmann::json slope_json(const calibrate::SlopeEstimate& e) {
-  return {{"term", std::string(calibrate::to_string(e.range.term))},
-          {"first", e.range.first},
-          {"last", e.range.last},
-          {"name", e.name},
-          {"symbol", e.symbol},
-          {"unit", e.unit},
-          {"value", e.value},
-          {"ci_low", finite_or_null(e.ci_low)},
-          {"ci_high", finite_or_null(e.ci_high)}};
 }
 
 nlohmann::json datasheet_json(const calibrate::DatasheetRow& r) {
@@ -222,9 +211,9 @@ void print_result(const ImuArgs& a, const ImuResult& r) {
     fmt::print("{}", r.csv);
   } else if (!a.quiet) {
     fmt::print(
-        "IMU calibration of {}: {} axes, {} samples at {} Hz; maximal model {}, criterion {}\n",
-        j["file"].get<std::string>(), j["axes"].size(), j["n"].get<std::size_t>(),
-        num(j["rate_hz"].get<double>(), 8), a.model, a.criterion);
+        "IMU calibration of {}: {} ax{}s, {} samples at {} Hz; maximal model {}, criterion {}\n",
+        j["file"].get<std::string>(), j["axes"].size(), j["axes"].size() == 1 ? "i" : "e",
+        j["n"].get<std::size_t>(), num(j["rate_hz"].get<double>(), 8), a.model, a.criterion);
     TextTable sel({"axis", "unit", "selected model", "candidates", "status", "J-test p"});
     for (const auto& ax : j["axes"]) {
       const auto& s = ax["selection"];

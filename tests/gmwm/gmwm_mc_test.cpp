@@ -6,7 +6,7 @@
 //    and the one-step η₃ diagonal Ω (Weights::diagonal_eta3) reported alongside, not asserted;
 //  - per model (one test each): bootstrap Ω (B = 99) with asymptotic intervals, and parametric-
 //    bootstrap intervals (basic bootstrap, B = 99) with each Ω choice (diagonal, optimal,
-//    bootstrap).
+//    bootstrap); R = 100 in CI, LATENT_BOOTSTRAP_MC_R=200 for the tables of docs/validation.md.
 // Set LATENT_GMWM_MC_TABLE=<prefix> to also write the markdown tables used in docs/validation.md
 // (<prefix>.<test name>.md, one file per test so that parallel ctest runs do not interleave).
 //
@@ -32,6 +32,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -323,8 +324,17 @@ TEST(GmwmMonteCarlo, AsymptoticCoverageBiasRmseForEachOmega) {
 
 // Bootstrap Ω with asymptotic intervals, and bootstrap intervals with each Ω, for one
 // of kCases (same series as the asymptotic test).
+// The bootstrap tests' replicate count: R = 100 by default (CI: four cases × four variants at
+// B = 99 took 300–430 s each at R = 200); LATENT_BOOTSTRAP_MC_R=200 for the full study whose
+// tables are in docs/validation.md. Every bound follows the replicates used.
+int bootstrap_mc_replicates() {
+  if (const char* e = std::getenv("LATENT_BOOTSTRAP_MC_R")) return std::max(20, std::atoi(e));
+  return 100;
+}
+
 void bootstrap_case(std::size_t case_index) {
   const auto& c = kCases[case_index];
+  const int R = bootstrap_mc_replicates();
   const std::uint64_t seed = 1000 * (case_index + 1);
   struct Variant {
     const char* label;
@@ -350,10 +360,10 @@ void bootstrap_case(std::size_t case_index) {
     opt.bootstrap_replicates = 99;
     opt.threads = 1;  // the replicates already run in parallel
     opt.seed = 7;     // base: run() gives each replicate its own bootstrap streams
-    const auto a = run(c.truth, c.model, kN, kR, seed, opt);
-    append_table(md, c.title, a, v.label, kR);
+    const auto a = run(c.truth, c.model, kN, R, seed, opt);
+    append_table(md, c.title, a, v.label, R);
     for (const auto& cell : a.cells) expect_cell(cell, std::string(c.title) + " " + v.label);
-    EXPECT_LE(a.failed, kR / 100) << c.title << " " << v.label;
+    EXPECT_LE(a.failed, std::max(1, R / 100)) << c.title << " " << v.label;
   }
   write_table(std::string("bootstrap_") + std::to_string(case_index), md.str());
 }

@@ -71,7 +71,19 @@ class ReportInBrowser : public ::testing::Test {
 
   // Opens `page` with every network path closed (no DNS, a dead proxy) on top of the page's
   // own CSP, lets Vega run for up to 20 s of virtual time and reads the DOM back.
+  // A headless start that never ran the page script (no data-report-done: the browser, not the
+  // page, failed — seen once in a parallel ctest run) is retried once, and says so.
   Rendered open(const fs::path& page) {
+    Rendered r = open_once(page);
+    if (r.body.count("data-report-done") == 0) {
+      std::fprintf(stderr, "%s: the page script did not finish; opening it again\n",
+                   page.filename().c_str());
+      r = open_once(page);
+    }
+    return r;
+  }
+
+  Rendered open_once(const fs::path& page) {
     const fs::path dom = dir_ / (page.stem().string() + ".dom"), log = dir_ / "chromium.log";
     const std::string cmd =
         "timeout 120 '" + chromium_ +
@@ -176,6 +188,7 @@ TEST_F(ReportInBrowser, BlockedRequestsAndBrokenChartsAreCaught) {
                   "<script>fetch(\"http://example.com/x.json\").catch(function (e) {});</script>");
   std::ofstream(dir_ / "fetching.html", std::ios::binary) << fetching;
   Rendered r = open("fetching.html");
+  ASSERT_EQ(r.body.count("data-report-done"), 1u) << "the page script did not finish";
   EXPECT_NE(r.body.at("data-errors"), "0");
   EXPECT_NE(r.messages.find("Content-Security-Policy"), std::string::npos) << r.messages;
   // A spec Vega-Lite cannot compile: the chart is counted as not rendered.
@@ -186,6 +199,7 @@ TEST_F(ReportInBrowser, BlockedRequestsAndBrokenChartsAreCaught) {
   broken.replace(at, area.size(), "\"type\":\"nosuchmark\"");
   std::ofstream(dir_ / "broken.html", std::ios::binary) << broken;
   r = open("broken.html");
+  ASSERT_EQ(r.body.count("data-report-done"), 1u) << "the page script did not finish";
   EXPECT_EQ(r.body.at("data-charts-rendered"), "23");
   EXPECT_NE(r.body.at("data-errors"), "0");
 }
