@@ -125,27 +125,12 @@ ColumnFit pooled_column(const std::vector<io::SeriesFile>& files, std::size_t c,
   }
   ColumnFit cf = from_gmwm(s0, p.fit);
   std::size_t total = 0;
-  nlohmann::json reps = nlohmann::json::array();
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    const auto& r = p.replicates[i];
-    total += files[i].series[c].size();
-    // The replicate's own WV, for the report's overlay of the replicates with the pooled fit.
-    std::vector<double> tau, wv, lo, hi;
-    for (Eigen::Index l = 0; l < r.wv.scales.size(); ++l) {
-      tau.push_back(r.wv.scales[l] / r.rate_hz);
-      wv.push_back(r.wv.variance[l]);
-      lo.push_back(r.wv.ci_low[l]);
-      hi.push_back(r.wv.ci_high[l]);
-    }
-    reps.push_back({{"file", paths[i]},
-                    {"wv", {{"scale_s", tau}, {"variance", wv}, {"ci_low", lo}, {"ci_high", hi}}},
-                    {"n", files[i].series[c].size()},
-                    {"objective_at_pooled", p.replicate_objectives[i]},
-                    {"alone",
-                     {{"model", r.model.to_string()},
-                      {"status", std::string(to_string(r.status))},
-                      {"objective", r.objective}}}});
+  std::vector<std::size_t> sizes;
+  for (const auto& f : files) {
+    sizes.push_back(f.series[c].size());
+    total += sizes.back();
   }
+  const nlohmann::json reps = pooled_replicates_json(p, paths, sizes);
   cf.json["pooled"] = {{"replicates", reps}, {"bootstrap_replicates", p.bootstrap_replicates}};
   cf.summary.insert(cf.summary.begin(), {"pooled", fmt::format("{} recordings, {} samples in all",
                                                                files.size(), total)});

@@ -375,4 +375,30 @@ std::string fits_csv(const std::vector<ColumnFit>& fits) {
   return s;
 }
 
+nlohmann::json pooled_replicates_json(const gmwm::PooledFit& p,
+                                      const std::vector<std::string>& paths,
+                                      const std::vector<std::size_t>& sizes) {
+  nlohmann::json reps = nlohmann::json::array();
+  for (std::size_t i = 0; i < p.replicates.size(); ++i) {
+    const auto& r = p.replicates[i];
+    // The replicate's own WV, for the report's overlay of the replicates with the pooled fit.
+    std::vector<double> tau, wv, lo, hi;
+    for (Eigen::Index l = 0; l < r.wv.scales.size(); ++l) {
+      tau.push_back(r.wv.scales[l] / r.rate_hz);
+      wv.push_back(r.wv.variance[l]);
+      lo.push_back(r.wv.ci_low[l]);
+      hi.push_back(r.wv.ci_high[l]);
+    }
+    reps.push_back({{"file", i < paths.size() ? paths[i] : std::string()},
+                    {"wv", {{"scale_s", tau}, {"variance", wv}, {"ci_low", lo}, {"ci_high", hi}}},
+                    {"n", i < sizes.size() ? sizes[i] : 0},
+                    {"objective_at_pooled", p.replicate_objectives[i]},
+                    {"alone",
+                     {{"model", r.model.to_string()},
+                      {"status", std::string(to_string(r.status))},
+                      {"objective", r.objective}}}});
+  }
+  return reps;
+}
+
 }  // namespace latent::cli

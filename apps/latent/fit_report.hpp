@@ -9,6 +9,7 @@
 #include "latent/core/series.hpp"
 #include "latent/core/status.hpp"
 #include "latent/gmwm/fit.hpp"
+#include "latent/gmwm/pooled.hpp"
 #include "latent/statespace/em.hpp"
 #include "latent/statespace/mle.hpp"
 
@@ -57,6 +58,11 @@ struct ColumnFit {
 std::vector<std::string> component_labels(const process::Model& m);
 
 ColumnFit from_gmwm(const Series& s, const gmwm::Fit& f);
+// The recordings of a pooled fit (`fit --pool`, `select --pool`): per recording its file, length,
+// own WV (for the report's overlay), share of the pooled objective and its fit alone.
+nlohmann::json pooled_replicates_json(const gmwm::PooledFit& p,
+                                      const std::vector<std::string>& paths,
+                                      const std::vector<std::size_t>& sizes);
 // `confidence` must be the level MleOptions::confidence used, for the engineering intervals.
 ColumnFit from_mle(const Series& s, const statespace::MleResult& r, double confidence);
 ColumnFit from_em(const Series& s, const statespace::EmResult& r);

@@ -18,6 +18,7 @@
 #include "latent/nav/trajectory.hpp"
 #include "model_arg.hpp"
 #include "nav_common.hpp"
+#include "progress_line.hpp"
 #include "text_table.hpp"
 
 namespace latent::cli {
@@ -137,7 +138,14 @@ void run(const NavMcArgs& a) {
   o.seed = a.seed;
   o.report_every_s = a.report_every_s;
   o.threads = a.threads;
+  ProgressLine progress(false);  // a terminal only: 200 runs take tens of seconds
+  if (progress.active())
+    o.progress = [&progress](int done, int total) {
+      progress.update("nav mc: runs", static_cast<std::size_t>(done),
+                      static_cast<std::size_t>(total));
+    };
   const nav::MonteCarloResult r = nav::monte_carlo(tr, {.imu_rate_hz = a.imu_rate_hz}, o);
+  progress.clear();
 
   nlohmann::json j;
   j["runs"] = r.runs;

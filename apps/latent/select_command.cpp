@@ -74,7 +74,10 @@ void run(const InputArgs& in, const SelectArgs& a, const OutputArgs& out) {
       std::vector<SeriesView> views;
       for (const auto& f : files) views.push_back(f.series[c].view());
       try {
-        sel[c] = from_pooled_selection(cols[c], gmwm::select_pooled(views, maximal, col_opt));
+        std::vector<std::size_t> sizes;
+        for (const auto& f : files) sizes.push_back(f.series[c].size());
+        sel[c] = from_pooled_selection(cols[c], gmwm::select_pooled(views, maximal, col_opt),
+                                       in.paths, sizes);
       } catch (const InvalidArgument& e) {
         throw InvalidArgument("column '" + cols[c].name + "': " + e.what());
       }

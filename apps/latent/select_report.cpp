@@ -31,12 +31,16 @@ ColumnSelection from_selection(const Series& col, gmwm::Selection s) {
   return c;
 }
 
-ColumnSelection from_pooled_selection(const Series& col, gmwm::PooledSelection s) {
+ColumnSelection from_pooled_selection(const Series& col, gmwm::PooledSelection s,
+                                      const std::vector<std::string>& paths,
+                                      const std::vector<std::size_t>& sizes) {
   ColumnSelection c = common_fields(s);
   c.pooled = true;
   c.splits = s.splits;
   c.estimation = s.estimation;
   c.fit = from_gmwm(col, s.fit.fit);
+  c.fit.json["pooled"] = {{"replicates", pooled_replicates_json(s.fit, paths, sizes)},
+                          {"bootstrap_replicates", s.fit.bootstrap_replicates}};
   return c;
 }
 

@@ -25,7 +25,11 @@ struct ColumnSelection {
 };
 
 ColumnSelection from_selection(const Series& col, gmwm::Selection s);
-ColumnSelection from_pooled_selection(const Series& col, gmwm::PooledSelection s);
+// `paths` and `sizes`: the recordings, for the pooled block of the fit's JSON (the report's
+// overlay).
+ColumnSelection from_pooled_selection(const Series& col, gmwm::PooledSelection s,
+                                      const std::vector<std::string>& paths,
+                                      const std::vector<std::size_t>& sizes);
 
 // The JSON of one column (an element of `select`'s "columns").
 nlohmann::json column_json(const Series& col, const ColumnSelection& cs);

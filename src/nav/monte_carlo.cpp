@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -107,6 +108,8 @@ MonteCarloResult monte_carlo(const Trajectory& trajectory, const EmulateOptions&
   const auto started = std::chrono::steady_clock::now();
   std::vector<RunStats> stats(static_cast<std::size_t>(o.runs));
   const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  std::mutex progress_mutex;
+  int done = 0;
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int r = 0; r < o.runs; ++r) {
     RunStats& st = stats[static_cast<std::size_t>(r)];
@@ -203,6 +206,10 @@ MonteCarloResult monte_carlo(const Trajectory& trajectory, const EmulateOptions&
       st.failed = true;
       st.status = Status::numerical_failure;
       st.message = fmt::format("run {}: {}", r, ex.what());
+    }
+    if (o.progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      o.progress(++done, o.runs);
     }
   }
 

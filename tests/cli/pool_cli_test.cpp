@@ -126,7 +126,13 @@ TEST_F(PoolCli, SelectAcrossRecordingsCrossValidates) {
                              " --rate 100 --model @" + q("best.txt") + " --pool --json",
                          dir.path());
   ASSERT_EQ(f.exit_code, 0) << f.err;
-  EXPECT_EQ(nlohmann::json::parse(f.out)["columns"][0]["model"], c["fit"]["model"]);
+  const auto fj = nlohmann::json::parse(f.out)["columns"][0];
+  EXPECT_EQ(fj["model"], c["fit"]["model"]);
+  // The selected fit carries the same per-recording block as `fit --pool` (the report overlays the
+  // recordings' WVs with the pooled fit from it).
+  ASSERT_EQ(c["fit"]["pooled"]["replicates"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(c["fit"]["pooled"]["replicates"][i]["wv"], fj["pooled"]["replicates"][i]["wv"]) << i;
 }
 
 }  // namespace

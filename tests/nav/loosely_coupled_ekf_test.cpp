@@ -237,7 +237,15 @@ TEST(NavMonteCarlo, SameNumbersForAnyThreadCountAndBadOptionsRefused) {
   o.threads = 1;
   const MonteCarloResult a = monte_carlo(tr, {}, o);
   o.threads = 3;
+  // The progress callback sees every run once, counting up to the total, one call at a time.
+  std::vector<int> seen;
+  o.progress = [&seen](int done, int total) {
+    EXPECT_EQ(total, 6);
+    seen.push_back(done);
+  };
   const MonteCarloResult b = monte_carlo(tr, {}, o);
+  EXPECT_EQ(seen, (std::vector<int>{1, 2, 3, 4, 5, 6}));
+  o.progress = nullptr;
   ASSERT_EQ(a.status, Status::ok) << a.message;
   ASSERT_EQ(a.epochs.size(), b.epochs.size());
   ASSERT_EQ(a.epochs.size(), 21u);  // 0, 1, …, 20 s

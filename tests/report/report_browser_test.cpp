@@ -184,13 +184,17 @@ TEST_F(ReportInBrowser, BlockedRequestsAndBrokenChartsAreCaught) {
   make("report calib -o imu.html");
   std::string html = read_all(dir_ / "imu.html");
   std::string fetching = html;
-  fetching.insert(fetching.find("<h1>"),
-                  "<script>fetch(\"http://example.com/x.json\").catch(function (e) {});</script>");
+  // The rejected fetch is left unhandled: the page records it whenever the CSP's violation event
+  // arrives (in one parallel ctest run of three it came after the page had finished), and Chromium
+  // logs the refusal itself.
+  fetching.insert(fetching.find("<h1>"), "<script>fetch(\"http://example.com/x.json\");</script>");
   std::ofstream(dir_ / "fetching.html", std::ios::binary) << fetching;
   Rendered r = open("fetching.html");
   ASSERT_EQ(r.body.count("data-report-done"), 1u) << "the page script did not finish";
-  EXPECT_NE(r.body.at("data-errors"), "0");
-  EXPECT_NE(r.messages.find("Content-Security-Policy"), std::string::npos) << r.messages;
+  EXPECT_NE(r.body.at("data-errors"), "0") << r.messages;
+  EXPECT_TRUE(r.messages.find("Content-Security-Policy") != std::string::npos ||
+              r.browser_log.find("Content Security Policy") != std::string::npos)
+      << "page: " << r.messages << "\nbrowser: " << r.browser_log;
   // A spec Vega-Lite cannot compile: the chart is counted as not rendered.
   std::string broken = html;
   const std::string area = "\"type\":\"area\"";

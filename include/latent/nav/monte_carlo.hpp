@@ -5,6 +5,7 @@
 // Runs are independent and parallel (OpenMP); run r draws from Rng(seed, r) only, and statistics
 // are summed in run order, so the result is the same for any thread count.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,6 +41,8 @@ struct MonteCarloOptions {
   bool draw_initial_errors = true;
   double report_every_s = 1.0;  // statistics at epochs t₀ + k·report_every_s (on IMU epochs)
   int threads = 0;              // 0 = OpenMP's default
+  // Called after each run with (runs done, runs), from one thread at a time; may be empty.
+  std::function<void(int done, int total)> progress;
 };
 
 struct MonteCarloEpoch {
