@@ -2,7 +2,8 @@
 # The project's test command (README "Run the tests"; .ci/run calls exactly this).
 #  1. formatting check (clang-format, fails on any diff)
 #  2. libFuzzer targets (clang), each run for a bounded time
-#  3. ASan + UBSan build, test suite without the `slow` (Monte Carlo) label
+#  3. ASan + UBSan build, test suite without the `slow` (Monte Carlo) and `reference` (real data, whole
+#     calibrations of 10⁶-sample recordings: 140 s of test time under ASan) labels
 #  4. Release build with -Werror, whole test suite (tests labelled `reference` skip without ../shared/data)
 set -euo pipefail
 cd "$(dirname "$0")/.."

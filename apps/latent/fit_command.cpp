@@ -239,17 +239,20 @@ void run(const InputArgs& in, const FitArgs& a, const OutputArgs& out) {
   std::vector<ColumnFit> fits(cols.size());
   std::vector<std::exception_ptr> errors(cols.size());
   std::mutex print_mutex;
-  // The bootstrap is the loop that takes long: a progress line for it (a terminal only).
+  // The bootstraps are the loops that take long (intervals, the stationarity test): a progress
+  // line for them (a terminal only).
   ProgressLine progress(out.quiet);
   FitArgs args = a;
-  if (progress.active() && a.g.ci == "bootstrap")
-    args.progress = [&progress, B = a.g.bootstrap_replicates](const std::string& column,
-                                                              std::string_view stage, double f) {
-      if (stage != "bootstrap") return;
-      progress.update("fit " + column + ": bootstrap", static_cast<std::size_t>(f * B + 0.5),
-                      static_cast<std::size_t>(B));
+  if (progress.active() && (a.g.ci == "bootstrap" || a.stationarity_test)) {
+    args.progress = [&progress, B = a.g.bootstrap_replicates, S = a.stationarity_replicates](
+                        const std::string& column, std::string_view stage, double f) {
+      if (stage != "bootstrap" && stage != "stationarity") return;
+      const int n = stage == "bootstrap" ? B : S;
+      progress.update("fit " + column + ": " + std::string(stage),
+                      static_cast<std::size_t>(f * n + 0.5), static_cast<std::size_t>(n));
     };
-    // Columns are independent: fit them in parallel (each fit is deterministic given its seed).
+  }
+  // Columns are independent: fit them in parallel (each fit is deterministic given its seed).
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t c = 0; c < cols.size(); ++c) {
     try {

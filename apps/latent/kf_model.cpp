@@ -87,8 +87,16 @@ KfModelFile parse_kf_model_file(const std::string& text, const std::string& file
   } catch (const YAML::Exception& e) {
     throw IoError(fmt::format("{}: not valid YAML: {}", file, e.what()));
   }
+  // A model file as `fit`/`select --model-out` and `imu` write it for one column: a bare model line
+  // (a YAML scalar after its '#' comments) is the process form, `model: <line>`.
+  if (f.root.IsScalar()) {
+    YAML::Node m(YAML::NodeType::Map);
+    m["model"] = f.root.Scalar();
+    f.root = m;
+  }
   if (!f.root.IsMap())
-    throw InvalidArgument(fmt::format("{}: expected a YAML mapping of keys", file));
+    throw InvalidArgument(fmt::format(
+        "{}: expected a YAML mapping of keys (or a model file with one bare model line)", file));
   std::set<std::string> seen;
   for (const auto& kv : f.root) {
     if (!kv.first.IsScalar()) throw InvalidArgument(fmt::format("{}: a key is not a name", file));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "bootstrap.hpp"
@@ -20,6 +21,28 @@
 
 namespace latent::gmwm {
 namespace {
+
+// Reports one finished iteration of a parallel loop to the progress callback when it goes out of
+// scope (whichever `continue` ends the iteration); one report at a time.
+class ProgressTick {
+ public:
+  ProgressTick(const ProgressCallback& cb, std::mutex& m, int& done, int total, const char* stage)
+      : cb_(cb), m_(m), done_(done), total_(total), stage_(stage) {}
+  ~ProgressTick() {
+    if (!cb_) return;
+    std::lock_guard<std::mutex> lock(m_);
+    cb_(stage_, static_cast<double>(++done_) / total_);
+  }
+  ProgressTick(const ProgressTick&) = delete;
+  ProgressTick& operator=(const ProgressTick&) = delete;
+
+ private:
+  const ProgressCallback& cb_;
+  std::mutex& m_;
+  int& done_;
+  int total_;
+  const char* stage_;
+};
 
 using detail::Clock;
 using detail::seconds_since;
@@ -304,8 +327,11 @@ PooledFit fit_pooled_prepared(const PooledData& d, const process::Model& model,
     const auto p = static_cast<Eigen::Index>(f.parameters.size());
     Eigen::MatrixXd draws = Eigen::MatrixXd::Constant(B, p, kNaN);
     std::vector<std::vector<double>> eng_draws(static_cast<std::size_t>(B));
+    std::mutex progress_mutex;
+    int done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
     for (int b = 0; b < B; ++b) {
+      const ProgressTick tick(opt.fit.progress, progress_mutex, done, B, "bootstrap");
       Rng rng = Rng::derive(opt.fit.seed, kStreamResample, static_cast<std::uint64_t>(b));
       std::vector<const variance::WaveletVariance*> wb(S);
       std::vector<Eigen::VectorXd> nb(S);
@@ -378,8 +404,11 @@ PooledFit fit_pooled_prepared(const PooledData& d, const process::Model& model,
     const int B = opt.stationarity_replicates;
     std::vector<double> q(static_cast<std::size_t>(B), kNaN);
     const process::Model truth = f.model;
+    std::mutex progress_mutex;
+    int done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
     for (int b = 0; b < B; ++b) {
+      const ProgressTick tick(opt.fit.progress, progress_mutex, done, B, "stationarity");
       std::vector<variance::WaveletVariance> sim(S);
       std::vector<const variance::WaveletVariance*> wb(S);
       std::vector<Eigen::VectorXd> nb(S);

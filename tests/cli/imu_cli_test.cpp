@@ -103,6 +103,12 @@ TEST_F(ImuCli, CalibratesSixAxesIntoADirectoryWithKalibrAndModelFiles) {
                              " --n 1000 --rate 100 -o " + q("again.csv"),
                          dir.path());
   EXPECT_EQ(s.exit_code, 0) << s.err;
+  // kf takes a one-model file as its process model (the model has no DR: WN+RW+GM maximal).
+  const auto k = run_cli("kf --model " + q("calib/model_gyro_x.txt") + " " + q("again.csv") +
+                             " --rate 100 -o " + q("states.csv"),
+                         dir.path());
+  EXPECT_EQ(k.exit_code, 0) << k.err;
+  EXPECT_TRUE(fs::is_regular_file(dir / "states.csv"));
   const std::string gm = read_file(calib / "gyro_models.txt");
   EXPECT_EQ(std::count(gm.begin(), gm.end(), '\n'), 4) << gm;  // header + x, y, z
   // summary.csv: one row per datasheet row.
@@ -186,6 +192,15 @@ TEST_F(ImuCli, ProgressLineOnlyOnATerminalAndNotWithQuiet) {
                                "--bootstrap-replicates 50",
                            dir.path());
   EXPECT_NE(fit.find("latent: fit gyro_x: bootstrap 50/50"), std::string::npos) << fit;
+  // And for the near-stationarity test of pooled recordings (and their resampled intervals).
+  const std::string pool = stderr_on_a_terminal(
+      "fit " + q("imu.csv") + " " + q("imu.csv") +
+          " --pool --rate 100 --columns gyro_x "
+          "--model WN+RW --stationarity-test --stationarity-replicates 20 --ci bootstrap "
+          "--bootstrap-replicates 30",
+      dir.path());
+  EXPECT_NE(pool.find("latent: fit gyro_x: stationarity 20/20"), std::string::npos) << pool;
+  EXPECT_NE(pool.find("latent: fit gyro_x: bootstrap 30/30"), std::string::npos) << pool;
 }
 
 }  // namespace
