@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <string>
 
@@ -109,6 +110,17 @@ TEST_F(ImuCli, CalibratesSixAxesIntoADirectoryWithKalibrAndModelFiles) {
                          dir.path());
   EXPECT_EQ(k.exit_code, 0) << k.err;
   EXPECT_TRUE(fs::is_regular_file(dir / "states.csv"));
+  // The per-sensor files are what nav reads (three axes each): a 5 s straight line at 1 m/s.
+  {
+    std::ofstream t(dir / "traj.csv");
+    t << "t_s,x_N_m,x_E_m,x_D_m,roll_rad,pitch_rad,yaw_rad\n";
+    for (int i = 0; i <= 500; ++i) t << i / 100.0 << "," << i / 100.0 << ",0,0,0,0,0\n";
+  }
+  const auto nav = run_cli("nav mc --trajectory " + q("traj.csv") + " --runs 2 --gyro-model @" +
+                               q("calib/gyro_models.txt") + " --accel-model @" +
+                               q("calib/accel_models.txt") + " -o " + q("mc.json"),
+                           dir.path());
+  EXPECT_EQ(nav.exit_code, 0) << nav.err;
   const std::string gm = read_file(calib / "gyro_models.txt");
   EXPECT_EQ(std::count(gm.begin(), gm.end(), '\n'), 4) << gm;  // header + x, y, z
   // summary.csv: one row per datasheet row.
