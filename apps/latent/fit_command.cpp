@@ -14,6 +14,7 @@
 #include "exit_codes.hpp"
 #include "fit_report.hpp"
 #include "gmwm_args.hpp"
+#include "latent/calibrate/imu_columns.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/message.hpp"
 #include "latent/core/units.hpp"
@@ -156,21 +157,14 @@ ColumnFit pooled_column(const std::vector<io::SeriesFile>& files, std::size_t c,
   return cf;
 }
 
-// SI factor for a rate unit of a gyro (→ rad/s) or an accelerometer (→ m/s²).
-double si_factor(const std::string& unit, bool gyro, const std::string& column) {
-  std::string u = unit;
-  std::erase(u, ' ');
-  if (gyro) {
-    if (u == "rad/s" || u.empty()) return 1.0;
-    if (u == "deg/s" || u == "°/s" || u == "dps") return units::deg_to_rad;
-    if (u == "deg/h" || u == "°/h") return units::deg_to_rad / 3600.0;
-  } else {
-    if (u == "m/s^2" || u == "m/s²" || u == "m/s2" || u.empty()) return 1.0;
-    if (u == "g") return units::g0;
-    if (u == "mg") return units::g0 * 1e-3;
+// SI factor of a column for --kalibr: calibrate::si_factor, an empty unit taken as SI (warned).
+double si_factor(const std::string& unit, calibrate::Sensor sensor, const std::string& column) {
+  if (unit.empty()) return 1.0;
+  try {
+    return calibrate::si_factor(unit, sensor);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument("--kalibr: column '" + column + "': " + e.what());
   }
-  throw InvalidArgument("--kalibr: column '" + column + "' has unit '" + unit + "'; expected " +
-                        (gyro ? "rad/s, deg/s or deg/h" : "m/s^2, g or mg"));
 }
 
 std::string kalibr_text(const FitArgs& a, const std::vector<Series>& cols,
@@ -179,12 +173,10 @@ std::string kalibr_text(const FitArgs& a, const std::vector<Series>& cols,
   imu.rostopic = a.rostopic;
   int gyros = 0, accels = 0;
   for (std::size_t c = 0; c < cols.size(); ++c) {
-    std::string name = cols[c].name;
-    std::transform(name.begin(), name.end(), name.begin(), ::tolower);
-    const bool gyro = name.starts_with("gyr") || name.starts_with("w") || name.find("omega") == 0;
-    const bool accel = name.starts_with("acc") || name.starts_with("a_") || name.starts_with("f_");
-    if (!gyro && !accel) continue;
-    const double k = si_factor(cols[c].unit, gyro, cols[c].name);
+    const auto axis = calibrate::classify_column(cols[c].name);  // the names `imu` recognises
+    if (!axis) continue;
+    const bool gyro = axis->sensor == calibrate::Sensor::gyro;
+    const double k = si_factor(cols[c].unit, axis->sensor, cols[c].name);
     if (cols[c].unit.empty())
       fmt::print(stderr, "latent: warning: --kalibr: column '{}' has no unit; assuming {}\n",
                  cols[c].name, gyro ? "rad/s" : "m/s^2");
@@ -208,8 +200,8 @@ std::string kalibr_text(const FitArgs& a, const std::vector<Series>& cols,
   }
   if (gyros == 0 || accels == 0)
     throw InvalidArgument(fmt::format(
-        "--kalibr: needs gyroscope and accelerometer columns (names starting with 'gyro' and "
-        "'acc'); found {} gyro and {} accel column(s)",
+        "--kalibr: needs gyroscope and accelerometer columns (named as `latent imu` finds them: "
+        "gyro_x, gx, wx, … and acc_x, accel_x, ax, …); found {} gyro and {} accel column(s)",
         gyros, accels));
   return io::kalibr_imu_yaml(imu);
 }

@@ -12,6 +12,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "latent/calibrate/imu_columns.hpp"
 #include "latent/core/error.hpp"
 #include "latent/io/csv.hpp"
 #include "latent/nav/monte_carlo.hpp"
@@ -59,21 +60,14 @@ std::pair<double, double> parse_outage(const std::string& text) {
   return {a, b};
 }
 
-// Scale of a gyro or accelerometer unit to rad/s or m/s²; UsageError otherwise.
+// Scale of a gyro or accelerometer unit to rad/s or m/s² (calibrate::si_factor, the units `imu`
+// takes); UsageError otherwise.
 double unit_scale(const std::string& unit, bool gyro) {
-  constexpr double g0 = 9.80665;  // standard gravity [m/s²] (the unit "g")
-  if (gyro) {
-    if (unit == "rad/s") return 1.0;
-    if (unit == "deg/s") return deg;
-    if (unit == "deg/h") return deg / 3600.0;
-  } else {
-    if (unit == "m/s²" || unit == "m/s^2" || unit == "m/s2") return 1.0;
-    if (unit == "g") return g0;
-    if (unit == "mg") return 1e-3 * g0;
+  try {
+    return calibrate::si_factor(unit, gyro ? calibrate::Sensor::gyro : calibrate::Sensor::accel);
+  } catch (const InvalidArgument& e) {
+    throw UsageError(std::string("--noise-units: ") + e.what());
   }
-  throw UsageError("--noise-units: '" + unit + "' is not " +
-                   (gyro ? "a gyro" : "an accelerometer") + " unit; expected " +
-                   (gyro ? "rad/s, deg/s or deg/h" : "m/s², g or mg"));
 }
 
 void run(const NavMcArgs& a) {
@@ -256,8 +250,10 @@ void register_nav_mc_command(CLI::App& nav) {
          "Static recording (columns gyro_x..z, accel_x..z, at the IMU rate): each run adds "
          "a random window of it, mean removed")
       ->check(file_name());
-  cmd->add_option("--noise-units", a->noise_units,
-                  "Units of the recording: GYRO,ACCEL (rad/s|deg/s|deg/h, m/s²|g|mg)")
+  cmd->add_option(
+         "--noise-units", a->noise_units,
+         "Units of the recording: GYRO,ACCEL, as latent imu takes them (rad/s, deg/s, deg/h, …; "
+         "m/s², g, mg, …)")
       ->capture_default_str();
   cmd->add_option("--lever-arm", a->lever_arm, "IMU → antenna in the body frame: x,y,z [m]");
   cmd->add_option("--initial-sigma", a->initial_sigma,

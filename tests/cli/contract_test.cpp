@@ -762,7 +762,7 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
       {"13", mc + "--gnss-rate 0 -o {new.json}", 1, "expected a finite number > 0 [Hz]"},
       {"13", "nav mc --trajectory {traj_back.csv} -o {new.json}", 2, "does not increase"},
       {"13", mc + "--noise-recording {w.csv} --noise-units deg/s,furlong -o {new.json}", 1,
-       "'furlong' is not an accelerometer unit"},
+       "--noise-units: accelerometer unit 'furlong': expected m/s²"},
       {"13", mc + "--noise-recording {nosuch.csv} -o {new.json}", 2, "No such file or directory"},
       {"13", mc + "--noise-recording {w.csv} -o {new.json}", 2, "gyro_x"},
   };
