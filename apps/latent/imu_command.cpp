@@ -95,12 +95,15 @@ void run(InputArgs in, const ImuArgs& a) {
   if (validate_only()) return;
   if (!a.out_dir.empty() && fs::exists(a.out_dir) && !fs::is_directory(a.out_dir))
     throw InvalidArgument("-o " + a.out_dir + ": exists and is not a directory");
-  // A directory that does not exist yet is created on success; none of its files can be an input.
+  // Every output against every input: the directory's files only when it exists (one created on
+  // success holds no input); the model files are known once the columns are.
   const bool dir_exists = !a.out_dir.empty() && fs::exists(a.out_dir);
-  auto fixed = fixed_output_files(a);
-  if (!dir_exists) fixed.clear();
-  fixed.emplace_back("--report", a.report);
-  check_output_paths(fixed, inputs);
+  auto check_outputs = [&](const std::vector<calibrate::AxisInput>& axes) {
+    auto outputs = dir_exists ? output_plan(a, axes).outputs : Plan{}.outputs;
+    outputs.emplace_back("--report", a.report);
+    check_output_paths(outputs, inputs);
+  };
+  check_outputs({});
   if (a.model.empty() || a.model[0] != '@')
     (void)gmwm::sub_models(parse_model_text(a.model));  // exit 2 before reading the file
 
@@ -126,18 +129,14 @@ void run(InputArgs in, const ImuArgs& a) {
     inputs_si.push_back(si_axis(file.series[ax.column], ax, a, in.path));
     opt.maximal_per_axis.push_back(parse_model_arg(a.model, inputs_si.back().series.name));
   }
-  const Plan plan = output_plan(a, inputs_si);
-  auto planned = plan.outputs;
-  if (!dir_exists) planned.clear();
-  planned.emplace_back("--report", a.report);
-  check_output_paths(planned, inputs);
+  check_outputs(inputs_si);
   const double read_s = seconds_since(t0);
 
   ProgressLine progress(a.quiet);
   const std::size_t n_axes = inputs_si.size();
-  std::vector<std::size_t> candidates;
-  for (const auto& m : opt.maximal_per_axis) candidates.push_back(gmwm::sub_models(m).size());
-  if (progress.active())
+  std::vector<std::size_t> candidates;  // per axis, for the progress line's counts
+  if (progress.active()) {
+    for (const auto& m : opt.maximal_per_axis) candidates.push_back(gmwm::sub_models(m).size());
     opt.progress = [&](std::string_view stage, std::size_t axis, double f) {
       const double per_axis = stage == "allan" ? 0.05 * f : 0.05 + 0.95 * f;
       const auto& name = inputs_si[axis].series.name;
@@ -147,12 +146,13 @@ void run(InputArgs in, const ImuArgs& a) {
                       static_cast<std::size_t>(f * static_cast<double>(total) + 0.5), total,
                       (static_cast<double>(axis) + per_axis) / static_cast<double>(n_axes));
     };
+  }
   const auto t1 = std::chrono::steady_clock::now();
   calibrate::ImuCalibration cal = calibrate::calibrate_imu(inputs_si, opt);
   const double estimate_s = seconds_since(t1);
   progress.clear();
 
-  const ImuResult result = make_result(a, in.path, file, inputs_si, cal, read_s, estimate_s);
+  const ImuResult result = make_result(a, in.path, inputs_si, cal, read_s, estimate_s);
   std::string failure;
   for (const auto& ax : cal.axes)
     if (failure.empty() && (ax.selection.fit.status == Status::not_converged ||
@@ -160,7 +160,7 @@ void run(InputArgs in, const ImuArgs& a) {
       failure = "column '" + ax.column + "': the selected model's fit: " + ax.selection.fit.message;
   const auto t2 = std::chrono::steady_clock::now();
   if (failure.empty()) {
-    write_files(plan, result);
+    write_files(a.out_dir, result);
     if (!a.report.empty()) write_output(a.report, result.report_html);
   }
   const double write_s = seconds_since(t2);

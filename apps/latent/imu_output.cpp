@@ -87,26 +87,18 @@ std::string model_file_name(const std::string& column) {
   return s + ".txt";
 }
 
-std::vector<std::pair<std::string, std::string>> fixed_output_files(const ImuArgs& a) {
-  if (a.out_dir.empty()) return {};
-  std::vector<std::pair<std::string, std::string>> out;
-  for (const char* f : {"summary.json", "summary.csv", "imu.yaml", "gyro_models.txt",
-                        "accel_models.txt", "report.html"})
-    out.emplace_back("-o", (fs::path(a.out_dir) / f).string());
-  return out;
-}
-
 Plan output_plan(const ImuArgs& a, const std::vector<calibrate::AxisInput>& axes) {
   Plan p;
-  p.dir = a.out_dir;
-  p.outputs = fixed_output_files(a);
   if (a.out_dir.empty()) return p;
+  for (const char* f : {"summary.json", "summary.csv", "imu.yaml", "gyro_models.txt",
+                        "accel_models.txt", "report.html"})
+    p.outputs.emplace_back("-o", (fs::path(a.out_dir) / f).string());
   for (const auto& ax : axes)
     p.outputs.emplace_back("-o", (fs::path(a.out_dir) / model_file_name(ax.series.name)).string());
   return p;
 }
 
-ImuResult make_result(const ImuArgs& a, const std::string& path, const io::SeriesFile& /*file*/,
+ImuResult make_result(const ImuArgs& a, const std::string& path,
                       const std::vector<calibrate::AxisInput>& axes,
                       const calibrate::ImuCalibration& cal, double read_s, double estimate_s) {
   ImuResult r;
@@ -132,9 +124,9 @@ ImuResult make_result(const ImuArgs& a, const std::string& path, const io::Serie
     ja["slopes"] = nlohmann::json::array();
     for (const auto& e : c.slopes) ja["slopes"].push_back(slope_json(e));
     ja["selection"] = column_json(s, from_selection(s, c.selection));
-    ja["model_bias_instability"] = {{"value", finite_or_null(c.model_bias_instability)},
-                                    {"ci_low", finite_or_null(c.model_bias_instability_low)},
-                                    {"ci_high", finite_or_null(c.model_bias_instability_high)},
+    ja["model_bias_instability"] = {{"value", finite_or_null(c.model_bias_instability.value)},
+                                    {"ci_low", finite_or_null(c.model_bias_instability.low)},
+                                    {"ci_high", finite_or_null(c.model_bias_instability.high)},
                                     {"unit", c.unit}};
     ja["seconds"] = c.seconds;
     j["axes"].push_back(ja);
@@ -185,12 +177,12 @@ ImuResult make_result(const ImuArgs& a, const std::string& path, const io::Serie
   return r;
 }
 
-void write_files(const Plan& plan, const ImuResult& r) {
-  if (plan.dir.empty()) return;
-  const fs::path dir(plan.dir);
+void write_files(const std::string& out_dir, const ImuResult& r) {
+  if (out_dir.empty()) return;
+  const fs::path dir(out_dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw IoError("-o " + plan.dir + ": cannot create the directory: " + ec.message());
+  if (ec) throw IoError("-o " + out_dir + ": cannot create the directory: " + ec.message());
   std::vector<fs::path> written;
   try {
     for (const auto& [name, content] : r.files) {

@@ -9,7 +9,6 @@
 
 #include "gmwm_args.hpp"
 #include "latent/calibrate/imu_calibration.hpp"
-#include "latent/io/series_reader.hpp"
 
 namespace latent::cli {
 
@@ -25,15 +24,11 @@ struct ImuArgs {
   bool json = false, csv = false, quiet = false;
 };
 
-// The files of a run: (flag, path) pairs for the same-file checks, and their names in the
-// directory.
+// The files of a run as (flag, path) pairs for the same-file checks: those every run writes, and
+// one model file per axis of `axes`.
 struct Plan {
-  std::string dir;
   std::vector<std::pair<std::string, std::string>> outputs;
 };
-// The files every run writes (before the columns are known).
-std::vector<std::pair<std::string, std::string>> fixed_output_files(const ImuArgs& a);
-// Every file of this run, the per-axis model files included.
 Plan output_plan(const ImuArgs& a, const std::vector<calibrate::AxisInput>& axes);
 
 struct ImuResult {
@@ -44,12 +39,12 @@ struct ImuResult {
   std::vector<std::string> notes;                          // printed under the table
 };
 
-ImuResult make_result(const ImuArgs& a, const std::string& path, const io::SeriesFile& file,
+ImuResult make_result(const ImuArgs& a, const std::string& path,
                       const std::vector<calibrate::AxisInput>& axes,
                       const calibrate::ImuCalibration& cal, double read_s, double estimate_s);
 // Creates the directory if needed and writes every file atomically; if one fails, the files this
 // run already wrote are removed and the error propagates.
-void write_files(const Plan& plan, const ImuResult& r);
+void write_files(const std::string& dir, const ImuResult& r);
 // The terminal forms: the tables (default), summary.json (--json) or summary.csv (--csv).
 void print_result(const ImuArgs& a, const ImuResult& r);
 

@@ -23,6 +23,32 @@ constexpr double kBiPlateau = 0.664;  // σ_min / B of a flicker (IEEE 952), MAT
 constexpr std::array<SlopeTerm, 5> kTerms = {SlopeTerm::QN, SlopeTerm::WN, SlopeTerm::BI,
                                              SlopeTerm::RW, SlopeTerm::DR};
 
+// Everything that differs between the terms (MATHS §3.4), indexed by SlopeTerm: σ = c τ^slope, the
+// term's value is factor · exp(mean(ln σ − slope ln τ)); its name and symbol are the GMWM's.
+struct TermInfo {
+  const char* code;
+  double slope;
+  double factor;
+  const char* name;
+  const char* symbol;
+  std::string (*unit)(std::string_view signal_unit);
+};
+const TermInfo& info(SlopeTerm t) {
+  static const std::array<TermInfo, 5> kInfo = {{
+      {"QN", -1.0, 1.0 / std::sqrt(3.0), "quantisation", "Q",
+       [](std::string_view u) { return ut::times(u, "s"); }},
+      {"WN", -0.5, 1.0, "noise_density", "N",
+       [](std::string_view u) { return ut::per_sqrt_hz(u); }},
+      {"BI", 0.0, 1.0 / kBiPlateau, "bias_instability", "B",
+       [](std::string_view u) { return ut::plain(u); }},
+      {"RW", 0.5, std::sqrt(3.0), "rate_random_walk", "K",
+       [](std::string_view u) { return ut::times(u, "√Hz"); }},
+      {"DR", 1.0, std::numbers::sqrt2, "rate_ramp", "R",
+       [](std::string_view u) { return ut::per_second(u); }},
+  }};
+  return kInfo[static_cast<std::size_t>(t)];
+}
+
 std::string trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
@@ -43,80 +69,13 @@ int parse_index(const std::string& s, const std::string& item) {
   return v;
 }
 
-// Name, symbol and unit of a term's estimate.
-void describe(SlopeTerm t, std::string_view unit, SlopeEstimate& e) {
-  switch (t) {
-    case SlopeTerm::QN:
-      e.name = "quantisation", e.symbol = "Q", e.unit = ut::times(unit, "s");
-      break;
-    case SlopeTerm::WN:
-      e.name = "noise_density", e.symbol = "N", e.unit = ut::per_sqrt_hz(unit);
-      break;
-    case SlopeTerm::BI:
-      e.name = "bias_instability", e.symbol = "B", e.unit = ut::plain(unit);
-      break;
-    case SlopeTerm::RW:
-      e.name = "rate_random_walk", e.symbol = "K", e.unit = ut::times(unit, "√Hz");
-      break;
-    case SlopeTerm::DR:
-      e.name = "rate_ramp", e.symbol = "R", e.unit = ut::per_second(unit);
-      break;
-  }
-}
-
-// σ = c τ^slope ⇒ the term's value from exp(mean(ln σ − slope ln τ)).
-double term_factor(SlopeTerm t) {
-  switch (t) {
-    case SlopeTerm::QN:
-      return 1.0 / std::sqrt(3.0);
-    case SlopeTerm::WN:
-      return 1.0;
-    case SlopeTerm::BI:
-      return 1.0 / kBiPlateau;
-    case SlopeTerm::RW:
-      return std::sqrt(3.0);
-    case SlopeTerm::DR:
-      return std::numbers::sqrt2;
-  }
-  return 1.0;
-}
-
 // SD of ln σ̂ when σ̂²·edf/σ² ~ χ²_edf: ½ √ψ₁(edf/2).
 double log_sd(double edf) { return 0.5 * std::sqrt(boost::math::trigamma(0.5 * edf)); }
 
 }  // namespace
 
-std::string_view to_string(SlopeTerm t) {
-  switch (t) {
-    case SlopeTerm::QN:
-      return "QN";
-    case SlopeTerm::WN:
-      return "WN";
-    case SlopeTerm::BI:
-      return "BI";
-    case SlopeTerm::RW:
-      return "RW";
-    case SlopeTerm::DR:
-      return "DR";
-  }
-  return "";
-}
-
-double log_slope(SlopeTerm t) {
-  switch (t) {
-    case SlopeTerm::QN:
-      return -1.0;
-    case SlopeTerm::WN:
-      return -0.5;
-    case SlopeTerm::BI:
-      return 0.0;
-    case SlopeTerm::RW:
-      return 0.5;
-    case SlopeTerm::DR:
-      return 1.0;
-  }
-  return 0.0;
-}
+std::string_view to_string(SlopeTerm t) { return info(t).code; }
+double log_slope(SlopeTerm t) { return info(t).slope; }
 
 std::vector<SlopeRange> parse_slope_ranges(std::string_view text) {
   std::vector<SlopeRange> out;
@@ -171,7 +130,10 @@ SlopeEstimate slope_estimate(std::span<const AllanCurve> curves, const SlopeRang
                                       to_string(range.term), range.first, range.last, n));
   SlopeEstimate e;
   e.range = range;
-  describe(range.term, unit, e);
+  const TermInfo& ti = info(range.term);
+  e.name = ti.name;
+  e.symbol = ti.symbol;
+  e.unit = ti.unit(unit);
   e.axes = static_cast<int>(curves.size());
   e.points = range.last - range.first + 1;
   const double c = log_slope(range.term);
@@ -204,7 +166,7 @@ SlopeEstimate slope_estimate(std::span<const AllanCurve> curves, const SlopeRang
     }
   }
   const double mean = sum / e.axes;
-  e.value = term_factor(range.term) * std::exp(mean);
+  e.value = ti.factor * std::exp(mean);
   const double sd = std::sqrt(var) / e.axes;
   if (intervals && std::isfinite(sd)) {
     const double z = normal_quantile(0.5 + 0.5 * confidence);
@@ -324,13 +286,12 @@ AvLinearFit av_linear_fit(const AllanCurve& curve, std::string_view unit) {
       for (std::size_t k = 0; k < cols.size(); ++k) best_c(cols[k]) = c(static_cast<int>(k));
     }
   }
-  const std::array<const char*, kT> sym = {"Q", "N", "B", "K", "R"};
-  const std::array<std::string, kT> units = {ut::times(unit, "s"), ut::per_sqrt_hz(unit),
-                                             ut::plain(unit), ut::times(unit, "√Hz"),
-                                             ut::per_second(unit)};
   // The columns carry the constants, so each coefficient is the square of its term's value.
   for (int k = 0; k < kT; ++k)
-    if (best_c(k) > 0.0) best.terms.push_back({sym[k], units[k], std::sqrt(best_c(k))});
+    if (best_c(k) > 0.0) {
+      const TermInfo& ti = info(kTerms[static_cast<std::size_t>(k)]);  // columns in term order
+      best.terms.push_back({ti.symbol, ti.unit(unit), std::sqrt(best_c(k))});
+    }
   return best;
 }
 

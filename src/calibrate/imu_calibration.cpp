@@ -48,30 +48,32 @@ std::optional<Quantity> datasheet_quantity(Sensor s, std::string_view name) {
   return std::nullopt;
 }
 
-// The fitted model's own IEEE 952 bias instability: min of its AV on the cluster sizes m / 0.664,
-// interval by the delta method on ln B (held components, NaN in Cov(θ̂), count as fixed).
-void model_bias_instability(AxisCalibration& a, double z) {
-  const auto& fit = a.selection.fit;
-  std::vector<double> m(a.allan.m.begin(), a.allan.m.end());
-  a.model_bias_instability = a.model_bias_instability_low = a.model_bias_instability_high = kNaN;
-  if (m.empty()) return;
+// The interval of a positive quantity v(θ̂) by the delta method on ln v, g = ∂ ln v/∂θ; parameters
+// held for the intervals (NaN rows of Cov(θ̂)) count as fixed. NaN ends when it is not usable.
+Interval log_delta_interval(double v, const Eigen::RowVectorXd& g, const gmwm::Fit& fit, double z) {
+  Interval r{v, kNaN, kNaN};
+  const auto p = fit.covariance.rows();
+  if (p == 0 || p != g.size()) return r;
+  const Eigen::MatrixXd cov =
+      fit.covariance.unaryExpr([](double c) { return std::isfinite(c) ? c : 0.0; });
+  const double var = (g * cov * g.transpose())(0, 0);
+  if (!(var > 0.0) || !std::isfinite(var)) return r;
+  r.low = v * std::exp(-z * std::sqrt(var));
+  r.high = v * std::exp(z * std::sqrt(var));
+  return r;
+}
+
+// The fitted model's own IEEE 952 bias instability: min of its AV on the cluster sizes m / 0.664.
+Interval model_bias_instability(const gmwm::Fit& fit, const variance::AllanResult& allan,
+                                double z) {
+  const std::vector<double> m(allan.m.begin(), allan.m.end());
+  if (m.empty()) return {kNaN, kNaN, kNaN};
   Eigen::MatrixXd J;
   const Eigen::VectorXd av = fit.model.allan_variance(m, &J);
   Eigen::Index k = 0;
-  if (!(av.minCoeff(&k) > 0.0) || !av.allFinite()) return;
-  const double sd = std::sqrt(av(k));
-  a.model_bias_instability = sd / kBiPlateau;
-  const auto p = fit.covariance.rows();
-  if (p != J.cols() || p == 0) return;
-  Eigen::MatrixXd cov = fit.covariance;
-  for (Eigen::Index i = 0; i < p; ++i)
-    for (Eigen::Index j = 0; j < p; ++j)
-      if (!std::isfinite(cov(i, j))) cov(i, j) = 0.0;
-  const Eigen::RowVectorXd g = J.row(k) / (2.0 * av(k));  // ∂ ln σ / ∂θ
-  const double var = (g * cov * g.transpose())(0, 0);
-  if (!(var > 0.0) || !std::isfinite(var)) return;
-  a.model_bias_instability_low = a.model_bias_instability * std::exp(-z * std::sqrt(var));
-  a.model_bias_instability_high = a.model_bias_instability * std::exp(z * std::sqrt(var));
+  if (!(av.minCoeff(&k) > 0.0) || !av.allFinite()) return {kNaN, kNaN, kNaN};
+  // ∂ ln σ / ∂θ = ∂AV/∂θ / (2 AV) at the minimum.
+  return log_delta_interval(std::sqrt(av(k)) / kBiPlateau, J.row(k) / (2.0 * av(k)), fit, z);
 }
 
 }  // namespace
@@ -102,20 +104,10 @@ WhiteNoise white_noise_density(const gmwm::Fit& fit, double confidence) {
     }
   }
   if (!any || !(S > 0.0)) return w;
-  w.value = std::sqrt(S);
   w.found = true;
-  w.low = w.high = kNaN;
-  if (fit.covariance.rows() != p) return w;
-  Eigen::MatrixXd cov = fit.covariance;
-  for (Eigen::Index i = 0; i < p; ++i)
-    for (Eigen::Index j = 0; j < p; ++j)
-      if (!std::isfinite(cov(i, j))) cov(i, j) = 0.0;
-  const Eigen::RowVectorXd g = 0.5 * grad / S;  // ∂ ln N / ∂θ
-  const double var = (g * cov * g.transpose())(0, 0);
-  if (!(var > 0.0) || !std::isfinite(var)) return w;
-  const double z = normal_quantile(0.5 + 0.5 * confidence);
-  w.low = w.value * std::exp(-z * std::sqrt(var));
-  w.high = w.value * std::exp(z * std::sqrt(var));
+  const Interval i = log_delta_interval(std::sqrt(S), 0.5 * grad / S, fit,
+                                        normal_quantile(0.5 + 0.5 * confidence));
+  w.value = i.value, w.low = i.low, w.high = i.high;
   return w;
 }
 
@@ -149,9 +141,7 @@ void add_rows(const AxisCalibration& a, std::vector<DatasheetRow>& rows) {
   if (wn.found) nd = Interval{wn.value, wn.low, wn.high};
   row("noise_density", nd, readoff("noise_density"));
   std::optional<Interval> bi;
-  if (std::isfinite(a.model_bias_instability))
-    bi = Interval{a.model_bias_instability, a.model_bias_instability_low,
-                  a.model_bias_instability_high};
+  if (std::isfinite(a.model_bias_instability.value)) bi = a.model_bias_instability;
   row("bias_instability", bi, readoff("bias_instability"));
   row("rate_random_walk", gmwm_value("rate_random_walk", "RW"), readoff("rate_random_walk"));
   if (auto q = gmwm_value("quantisation", "QN")) row("quantisation", q, std::nullopt);
@@ -194,7 +184,8 @@ AxisCalibration calibrate_axis(const AxisInput& in, const process::Model& maxima
       if (stage == "candidates") opt.progress("select", index, f);
     };
   a.selection = gmwm::select(in.series.view(), maximal, so);
-  model_bias_instability(a, normal_quantile(0.5 + 0.5 * confidence));
+  a.model_bias_instability =
+      model_bias_instability(a.selection.fit, a.allan, normal_quantile(0.5 + 0.5 * confidence));
   a.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return a;
 }

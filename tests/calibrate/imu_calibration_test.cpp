@@ -43,7 +43,8 @@ TEST(ImuCalibration, DatasheetKalibrAndProgress) {
   opt.progress = [&](std::string_view, std::size_t, double) { ++calls; };
   const ImuCalibration c = calibrate_imu(axes, opt);
   ASSERT_EQ(c.axes.size(), 2u);
-  EXPECT_GT(calls, 4);
+  // Per axis: "allan" at 0 and 1, then "select" once per candidate (WN+RW+GM: 7 candidates).
+  EXPECT_GE(calls, 2 * (2 + 7));
   for (const auto& a : c.axes) {
     const auto& fit = a.selection.fit;
     const bool gyro = a.sensor == Sensor::gyro;
@@ -62,14 +63,15 @@ TEST(ImuCalibration, DatasheetKalibrAndProgress) {
     // The model's bias instability is its AD minimum over the octave τ / 0.664.
     std::vector<double> m(a.allan.m.begin(), a.allan.m.end());
     const Eigen::VectorXd av = fit.model.allan_variance(m);
-    EXPECT_NEAR(a.model_bias_instability, std::sqrt(av.minCoeff()) / 0.664,
-                1e-12 * a.model_bias_instability);
+    EXPECT_NEAR(a.model_bias_instability.value, std::sqrt(av.minCoeff()) / 0.664,
+                1e-12 * a.model_bias_instability.value);
     const auto* b = find(c, a.column, "bias_instability");
     ASSERT_NE(b, nullptr);
     EXPECT_EQ(b->unit, gyro ? "deg/h" : "µg");
-    EXPECT_NEAR(b->gmwm->value,
-                a.model_bias_instability * (gyro ? units::rad_to_deg * 3600 : 1e6 / units::g0),
-                1e-9 * b->gmwm->value);
+    EXPECT_NEAR(
+        b->gmwm->value,
+        a.model_bias_instability.value * (gyro ? units::rad_to_deg * 3600 : 1e6 / units::g0),
+        1e-9 * b->gmwm->value);
   }
   // The gyro's GM is found and gets a correlation time near 1/β = 20 s.
   const auto* tc = find(c, "gx", "correlation_time");

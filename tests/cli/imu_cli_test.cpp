@@ -69,6 +69,8 @@ TEST_F(ImuCli, CalibratesSixAxesIntoADirectoryWithKalibrAndModelFiles) {
     ASSERT_TRUE(std::isfinite(nd)) << ax["column"];
     // The truth in SI: √(σ²/f) times the unit factor (deg → rad, g → m/s²).
     const double truth = gyro ? 1e-3 * std::numbers::pi / 180 : 1e-5 * 9.80665;
+    // n = 2^17 gives ν̂₁ a relative SE of about √(2/n) = 0.4 %, N half of it; 3 % is 15 SE and
+    // still catches a wrong unit factor (deg → rad is 57×, g → m/s² 9.8×).
     EXPECT_NEAR(nd, truth, 0.03 * truth) << ax["column"];
     double rw2 = 0;
     for (const auto& e : fit["engineering"]) {

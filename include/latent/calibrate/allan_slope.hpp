@@ -21,9 +21,9 @@
 
 namespace latent::calibrate {
 
-enum class SlopeTerm { QN, WN, BI, RW, DR };
-std::string_view to_string(SlopeTerm t);  // "QN", "WN", "BI", "RW", "DR"
-double log_slope(SlopeTerm t);            // −1, −½, 0, ½, 1: d ln σ / d ln τ
+enum class SlopeTerm { QN, WN, BI, RW, DR };  // in this order (a table index)
+std::string_view to_string(SlopeTerm t);      // "QN", "WN", "BI", "RW", "DR"
+double log_slope(SlopeTerm t);                // −1, −½, 0, ½, 1: d ln σ / d ln τ
 
 // Scale indices first..last (1-based, inclusive) into an Allan deviation's τ grid.
 struct SlopeRange {

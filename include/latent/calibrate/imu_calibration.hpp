@@ -47,6 +47,12 @@ struct ImuCalibrationOptions {
   ImuProgress progress;        // optional
 };
 
+struct Interval {
+  double value = 0.0;
+  double low = 0.0;  // NaN: no interval
+  double high = 0.0;
+};
+
 struct AxisCalibration {
   std::string column;
   Sensor sensor = Sensor::gyro;
@@ -60,16 +66,8 @@ struct AxisCalibration {
   // The selected model's bias instability read off its own Allan deviation the IEEE way (its
   // minimum on the octave τ grid / 0.664), with a delta-method interval (NaN when the fit has
   // none). SI unit.
-  double model_bias_instability = 0.0;
-  double model_bias_instability_low = 0.0;
-  double model_bias_instability_high = 0.0;
+  Interval model_bias_instability;
   double seconds = 0.0;  // wall-clock time of this axis
-};
-
-struct Interval {
-  double value = 0.0;
-  double low = 0.0;  // NaN: no interval
-  double high = 0.0;
 };
 
 // One line of the datasheet table.
