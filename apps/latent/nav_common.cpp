@@ -1,8 +1,12 @@
 #include "nav_common.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <fmt/core.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "exit_codes.hpp"
@@ -48,6 +52,85 @@ std::vector<process::Model> axis_models(const std::string& flag, const std::stri
     model.set_rate_hz(rate_hz);
     m.push_back(std::move(model));
   }
+  return m;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_directory(const std::string& p) {
+  std::error_code ec;
+  return fs::is_directory(p, ec);
+}
+
+// A model directory's rate: summary.json's rate_hz, when the file is there.
+double directory_rate(const std::string& flag, const fs::path& dir, double fallback) {
+  const fs::path summary = dir / "summary.json";
+  std::error_code ec;
+  if (!fs::exists(summary, ec)) return fallback;
+  std::ifstream in(summary);
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("rate_hz") || !j["rate_hz"].is_number() ||
+      !(j["rate_hz"].get<double>() > 0) || !std::isfinite(j["rate_hz"].get<double>()))
+    throw InvalidArgument(fmt::format(
+        "{} '{}': {} has no rate_hz > 0; expected the summary.json of latent imu -o (or remove "
+        "it and give --model-rate)",
+        flag, dir.string(), summary.string()));
+  return j["rate_hz"].get<double>();
+}
+
+}  // namespace
+
+std::vector<std::string> sensor_model_files(const std::string& spec) {
+  std::vector<std::string> files;
+  if (is_directory(spec)) {
+    for (const char* f : {"gyro_models.txt", "accel_models.txt", "summary.json"}) {
+      std::error_code ec;
+      const fs::path p = fs::path(spec) / f;
+      if (fs::exists(p, ec)) files.push_back(p.string());
+    }
+  } else {
+    for (const auto& f : split_list(spec)) files.push_back(f);
+  }
+  return files;
+}
+
+SensorModels sensor_models(const std::string& flag, const std::string& spec,
+                           double default_rate_hz) {
+  SensorModels m;
+  if (is_directory(spec)) {
+    const fs::path dir(spec);
+    m.name = (dir.filename().empty() ? dir.parent_path() : dir).filename().string();
+    m.rate_hz = directory_rate(flag, dir, default_rate_hz);
+    const fs::path g = dir / "gyro_models.txt", a = dir / "accel_models.txt";
+    std::error_code ec;
+    const bool has_g = fs::exists(g, ec), has_a = fs::exists(a, ec);
+    if (!has_g && !has_a)
+      throw InvalidArgument(fmt::format(
+          "{} '{}': the directory holds neither gyro_models.txt nor accel_models.txt; expected a "
+          "model directory as latent imu -o DIR writes it",
+          flag, spec));
+    if (has_g) m.gyro = axis_models(flag + " " + g.string(), "@" + g.string(), m.rate_hz);
+    if (has_a) m.accel = axis_models(flag + " " + a.string(), "@" + a.string(), m.rate_hz);
+    return m;
+  }
+  const auto parts = split_list(spec);
+  if (parts.size() != 2) {
+    std::error_code ec;
+    if (parts.size() == 1 && !fs::exists(spec, ec))
+      throw IoError(fmt::format("{} '{}': {}", flag, spec, std::strerror(ENOENT)));
+    throw UsageError(fmt::format(
+        "{} '{}': expected a model directory (latent imu -o DIR) or GYRO_FILE,ACCEL_FILE", flag,
+        spec));
+  }
+  for (const auto& f : parts) require_input_file(f, flag);
+  m.name = fs::path(parts[0]).stem().string();
+  m.rate_hz = default_rate_hz;
+  m.gyro = axis_models(flag + " " + parts[0], "@" + parts[0], m.rate_hz);
+  m.accel = axis_models(flag + " " + parts[1], "@" + parts[1], m.rate_hz);
   return m;
 }
 

@@ -18,4 +18,19 @@ Eigen::Vector3d three_numbers(const std::string& flag, const std::string& text,
 std::vector<process::Model> axis_models(const std::string& flag, const std::string& arg,
                                         double rate_hz);
 
+// Both sensors' models from one flag (`--filter-model`, `--truth-model`, `--compare`): a model
+// directory as `latent imu -o DIR` writes it (gyro_models.txt and/or accel_models.txt; the rate of
+// their per-sample parameters from its summary.json's rate_hz, else `default_rate_hz`), or
+// "GYRO_FILE,ACCEL_FILE" (model files as @FILE takes them, at `default_rate_hz`).
+// IoError when a path does not exist; InvalidArgument when a directory holds neither file.
+struct SensorModels {
+  std::string name;  // the directory's (or gyro file's) name without its path
+  std::vector<process::Model> gyro, accel;
+  double rate_hz = 0.0;
+};
+SensorModels sensor_models(const std::string& flag, const std::string& spec,
+                           double default_rate_hz);
+// The files sensor_models() will read for `spec` (for the output-is-an-input check).
+std::vector<std::string> sensor_model_files(const std::string& spec);
+
 }  // namespace latent::cli

@@ -1,6 +1,8 @@
 // latent nav mc --trajectory T --truth-gyro M --truth-accel M --gyro-model M --accel-model M
 // --runs N --gnss-rate HZ --gnss-sigma M --outage A-B --seed S [-o summary.json]
 // [--epochs epochs.csv]: the Monte Carlo of the validation protocol (docs/navigation.md).
+// --truth-model DIR / --filter-model DIR take model directories (latent imu -o); --compare
+// DIR,DIR,... runs several filter models on the same realisations.
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -31,6 +33,8 @@ struct NavMcArgs {
   std::string trajectory, origin, truth_gyro, truth_accel, gyro_model, accel_model, lever_arm;
   std::string initial_sigma = "0.1,0.05,0.1";
   std::string noise_recording, noise_units = "rad/s,m/s²";
+  std::string truth_model, filter_model;
+  std::vector<std::string> compare;
   std::vector<std::string> outages;
   double imu_rate_hz = 0.0, model_rate_hz = 0.0, gnss_rate_hz = 1.0, gnss_sigma_m = 0.02;
   double report_every_s = 1.0;
@@ -70,6 +74,26 @@ double unit_scale(const std::string& unit, bool gyro) {
   }
 }
 
+// --compare entries: DIR or NAME=DIR, comma separated, the flag repeatable.
+std::vector<std::pair<std::string, std::string>> compare_specs(const NavMcArgs& a) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& arg : a.compare)
+    for (const auto& item : split_list(arg)) {
+      const auto eq = item.find('=');
+      std::string name = eq == std::string::npos ? std::string() : item.substr(0, eq);
+      std::string dir = eq == std::string::npos ? item : item.substr(eq + 1);
+      if (dir.empty() || (eq != std::string::npos && name.empty()))
+        throw UsageError("--compare '" + arg +
+                         "': expected DIR or NAME=DIR entries, comma "
+                         "separated (model directories as latent imu -o writes them)");
+      out.emplace_back(std::move(name), std::move(dir));
+    }
+  if (out.size() == 1)
+    throw UsageError("--compare '" + a.compare.front() +
+                     "': one filter model; compare at least two (or give it with --filter-model)");
+  return out;
+}
+
 void run(const NavMcArgs& a) {
   if (!a.output.empty() && a.output != "-" &&
       std::filesystem::path(a.output).extension() != ".json")
@@ -97,11 +121,29 @@ void run(const NavMcArgs& a) {
     throw UsageError("--noise-units '" + a.noise_units +
                      "': expected GYRO,ACCEL units, e.g. deg/s,g");
   const double gyro_scale = unit_scale(units[0], true), accel_scale = unit_scale(units[1], false);
+  if (!a.truth_model.empty() && !(a.truth_gyro.empty() && a.truth_accel.empty()))
+    throw UsageError(
+        "--truth-model gives both sensors' truth: not with --truth-gyro/--truth-accel");
+  const bool per_sensor = !(a.gyro_model.empty() && a.accel_model.empty());
+  if (!a.filter_model.empty() && per_sensor)
+    throw UsageError(
+        "--filter-model gives both sensors' filter models: not with "
+        "--gyro-model/--accel-model");
+  if (!a.compare.empty() && (per_sensor || !a.filter_model.empty()))
+    throw UsageError(
+        "--compare gives the filter models: not with --filter-model, --gyro-model "
+        "or --accel-model");
+  const auto specs = compare_specs(a);
   if (validate_only()) return;
   std::vector<std::string> inputs = {a.trajectory};
   if (!a.noise_recording.empty()) inputs.push_back(a.noise_recording);
   for (const auto* m : {&a.truth_gyro, &a.truth_accel, &a.gyro_model, &a.accel_model})
     for (const auto& f : model_arg_files(*m)) inputs.push_back(f);
+  for (const auto& spec : compare_specs(a))
+    for (const auto& f : sensor_model_files(spec.second)) inputs.push_back(f);
+  for (const auto* m : {&a.truth_model, &a.filter_model})
+    if (!m->empty())
+      for (const auto& f : sensor_model_files(*m)) inputs.push_back(f);
   check_output_paths({{"-o", a.output}, {"--epochs", a.epochs}}, inputs);
   require_input_file(a.trajectory, "--trajectory");
   if (!a.noise_recording.empty()) {
@@ -124,8 +166,38 @@ void run(const NavMcArgs& a) {
   const double model_rate = a.model_rate_hz > 0 ? a.model_rate_hz : imu_rate;
   o.truth_gyro_models = axis_models("--truth-gyro", a.truth_gyro, model_rate);
   o.truth_accel_models = axis_models("--truth-accel", a.truth_accel, model_rate);
-  o.filter.gyro_models = axis_models("--gyro-model", a.gyro_model, model_rate);
-  o.filter.accel_models = axis_models("--accel-model", a.accel_model, model_rate);
+  if (!a.truth_model.empty()) {
+    const SensorModels t = sensor_models("--truth-model", a.truth_model, model_rate);
+    o.truth_gyro_models = t.gyro;
+    o.truth_accel_models = t.accel;
+  }
+  std::vector<nav::FilterUnderTest> filters;
+  if (specs.empty()) {
+    nav::FilterUnderTest f{"filter", o.filter};
+    if (!a.filter_model.empty()) {
+      const SensorModels m = sensor_models("--filter-model", a.filter_model, model_rate);
+      f.name = m.name;
+      f.options.gyro_models = m.gyro;
+      f.options.accel_models = m.accel;
+    } else {
+      f.options.gyro_models = axis_models("--gyro-model", a.gyro_model, model_rate);
+      f.options.accel_models = axis_models("--accel-model", a.accel_model, model_rate);
+    }
+    filters.push_back(std::move(f));
+  } else {
+    for (const auto& [name, dir] : specs) {
+      const SensorModels m = sensor_models("--compare", dir, model_rate);
+      nav::FilterUnderTest f{name.empty() ? m.name : name, o.filter};
+      f.options.gyro_models = m.gyro;
+      f.options.accel_models = m.accel;
+      for (const auto& g : filters)
+        if (g.name == f.name)
+          throw UsageError(fmt::format(
+              "--compare: two filter models named '{}'; name them, e.g. gmwm={},allan=…", f.name,
+              dir));
+      filters.push_back(std::move(f));
+    }
+  }
   o.runs = static_cast<int>(a.runs);
   o.gnss_rate_hz = a.gnss_rate_hz;
   o.gnss_sigma_m = a.gnss_sigma_m;
@@ -138,44 +210,62 @@ void run(const NavMcArgs& a) {
       progress.update("nav mc: runs", static_cast<std::size_t>(done),
                       static_cast<std::size_t>(total));
     };
-  const nav::MonteCarloResult r = nav::monte_carlo(tr, {.imu_rate_hz = a.imu_rate_hz}, o);
+  const std::vector<nav::MonteCarloResult> results =
+      nav::monte_carlo_compare(tr, {.imu_rate_hz = a.imu_rate_hz}, o, filters);
   progress.clear();
+  for (std::size_t f = 0; f < results.size(); ++f)
+    if (results[f].status != Status::ok)
+      throw EstimationFailed(filters.size() > 1 ? filters[f].name + ": " + results[f].message
+                                                : results[f].message);
+  const nav::MonteCarloResult& r0 = results.front();
 
+  const auto models_json = [](const std::vector<process::Model>& m) {
+    nlohmann::json v = nlohmann::json::array();
+    for (const auto& x : m) v.push_back(x.to_string());
+    return v;
+  };
+  const auto filter_json = [&](std::size_t f) {
+    const nav::MonteCarloResult& r = results[f];
+    nlohmann::json j;
+    j["name"] = filters[f].name;
+    j["states"] = nav::LooselyCoupledEkf(nav::NavState{}, filters[f].options).state_dim();
+    j["gyro_models"] = models_json(filters[f].options.gyro_models);
+    j["accel_models"] = models_json(filters[f].options.accel_models);
+    j["status"] = std::string(to_string(r.status));
+    j["message"] = r.message;
+    j["fraction_of_epochs_in_band"] = r.fraction_inside;
+    j["fraction_of_outage_epochs_in_band"] = r.fraction_inside_outage;
+    nlohmann::json outs = nlohmann::json::array();
+    for (const auto& d : r.outages)
+      outs.push_back({{"start_s", d.start_s},
+                      {"end_s", d.end_s},
+                      {"rms_horizontal_m", d.rms_horizontal_m},
+                      {"mean_sigma_horizontal_m", d.mean_sigma_horizontal_m}});
+    j["outages"] = outs;
+    return j;
+  };
   nlohmann::json j;
-  j["runs"] = r.runs;
+  j["command"] = "nav mc";
+  j["runs"] = r0.runs;
   j["seed"] = a.seed;
-  j["status"] = std::string(to_string(r.status));
-  j["message"] = r.message;
-  j["seconds"] = r.seconds;
-  j["anees_band"] = {r.anees_band_lo, r.anees_band_hi};
-  j["fraction_of_epochs_in_band"] = r.fraction_inside;
-  j["fraction_of_outage_epochs_in_band"] = r.fraction_inside_outage;
-  j["coverage_band"] = {r.coverage_band_lo, r.coverage_band_hi};
-  nlohmann::json outs = nlohmann::json::array();
-  for (const auto& d : r.outages)
-    outs.push_back({{"start_s", d.start_s},
-                    {"end_s", d.end_s},
-                    {"rms_horizontal_m", d.rms_horizontal_m},
-                    {"mean_sigma_horizontal_m", d.mean_sigma_horizontal_m}});
-  j["outages"] = outs;
+  j["seconds"] = r0.seconds;
+  j["anees_band"] = {r0.anees_band_lo, r0.anees_band_hi};
+  j["coverage_band"] = {r0.coverage_band_lo, r0.coverage_band_hi};
+  j["truth_gyro_models"] = models_json(o.truth_gyro_models);
+  j["truth_accel_models"] = models_json(o.truth_accel_models);
+  j["noise_recording"] = a.noise_recording;
+  j["filters"] = nlohmann::json::array();
+  for (std::size_t f = 0; f < results.size(); ++f) j["filters"].push_back(filter_json(f));
+  if (results.size() == 1) {  // one filter: its summary at the top level, too
+    for (const char* k : {"status", "message", "fraction_of_epochs_in_band",
+                          "fraction_of_outage_epochs_in_band", "outages"})
+      j[k] = j["filters"][0][k];
+  }
   const auto csv = [&] {
     io::Table t;
     t.time.name = "t_s";
     t.time.unit = "s";
-    std::vector<std::vector<double>> c(14);
-    for (const auto& e : r.epochs) {
-      t.time.values.push_back(e.time_s);
-      const double v[14] = {e.in_outage ? 1.0 : 0.0, e.anees,
-                            e.rms_position_m.x(),    e.rms_position_m.y(),
-                            e.rms_position_m.z(),    e.rms_velocity_m_s.x(),
-                            e.rms_velocity_m_s.y(),  e.rms_velocity_m_s.z(),
-                            e.rms_attitude_rad.x(),  e.rms_attitude_rad.y(),
-                            e.rms_attitude_rad.z(),  e.coverage_position,
-                            e.coverage_velocity,     e.coverage_attitude};
-      for (int k = 0; k < 14; ++k) c[static_cast<std::size_t>(k)].push_back(v[k]);
-    }
-    const char* names[14] = {"in_outage",
-                             "anees",
+    const char* names[13] = {"anees",
                              "rms_N",
                              "rms_E",
                              "rms_D",
@@ -188,27 +278,77 @@ void run(const NavMcArgs& a) {
                              "coverage_position",
                              "coverage_velocity",
                              "coverage_attitude"};
-    const char* units[14] = {"",    "",    "m",   "m",   "m", "m/s", "m/s",
-                             "m/s", "rad", "rad", "rad", "",  "",    ""};
-    for (int k = 0; k < 14; ++k)
-      t.add_column(names[k], std::move(c[static_cast<std::size_t>(k)]), units[k]);
+    const char* units[13] = {"",    "m",   "m",   "m", "m/s", "m/s", "m/s",
+                             "rad", "rad", "rad", "",  "",    ""};
+    std::vector<double> outage;
+    for (const auto& e : r0.epochs) {
+      t.time.values.push_back(e.time_s);
+      outage.push_back(e.in_outage ? 1.0 : 0.0);
+    }
+    t.add_column("in_outage", std::move(outage));
+    for (std::size_t f = 0; f < results.size(); ++f) {
+      std::vector<std::vector<double>> c(13);
+      for (const auto& e : results[f].epochs) {
+        const double v[13] = {e.anees,
+                              e.rms_position_m.x(),
+                              e.rms_position_m.y(),
+                              e.rms_position_m.z(),
+                              e.rms_velocity_m_s.x(),
+                              e.rms_velocity_m_s.y(),
+                              e.rms_velocity_m_s.z(),
+                              e.rms_attitude_rad.x(),
+                              e.rms_attitude_rad.y(),
+                              e.rms_attitude_rad.z(),
+                              e.coverage_position,
+                              e.coverage_velocity,
+                              e.coverage_attitude};
+        for (int k = 0; k < 13; ++k) c[static_cast<std::size_t>(k)].push_back(v[k]);
+      }
+      // One filter: the plain names; several: prefixed by the filter's name ("gmwm.anees").
+      const std::string prefix = results.size() > 1 ? filters[f].name + "." : std::string();
+      for (int k = 0; k < 13; ++k)
+        t.add_column(prefix + names[k], std::move(c[static_cast<std::size_t>(k)]), units[k]);
+    }
     return t;
   };
-  if (r.status != Status::ok) throw EstimationFailed(r.message);
   if (!a.output.empty()) write_output(a.output, j.dump(2) + "\n");
   if (!a.epochs.empty()) io::write_csv(a.epochs, csv());
-  if (a.output != "-" && a.epochs != "-") {
+  if (a.output == "-" || a.epochs == "-") return;
+  if (results.size() == 1) {
     fmt::print(
         "{} runs of {} s ({} s, seed {}): ANEES in its 95 % band [{}, {}] at {} % of the "
         "epochs ({} % of the outage epochs)\n",
-        r.runs, num(span, 6), num(r.seconds, 3), a.seed, num(r.anees_band_lo, 4),
-        num(r.anees_band_hi, 4), num(100 * r.fraction_inside, 3),
-        num(100 * r.fraction_inside_outage, 3));
-    for (const auto& d : r.outages)
+        r0.runs, num(span, 6), num(r0.seconds, 3), a.seed, num(r0.anees_band_lo, 4),
+        num(r0.anees_band_hi, 4), num(100 * r0.fraction_inside, 3),
+        num(100 * r0.fraction_inside_outage, 3));
+    for (const auto& d : r0.outages)
       fmt::print("outage {}–{} s: horizontal drift {} m RMS over the runs, filter σ {} m\n",
                  num(d.start_s, 6), num(d.end_s, 6), num(d.rms_horizontal_m, 4),
                  num(d.mean_sigma_horizontal_m, 4));
+    return;
   }
+  fmt::print(
+      "{} filter models on the same {} runs of {} s ({} s, seed {}); ANEES 95 % band [{}, {}]\n",
+      results.size(), r0.runs, num(span, 6), num(r0.seconds, 3), a.seed, num(r0.anees_band_lo, 4),
+      num(r0.anees_band_hi, 4));
+  std::vector<std::string> head = {"filter", "states", "ANEES in band", "in outages"};
+  for (const auto& d : r0.outages) {
+    head.push_back(fmt::format("drift {}–{} s RMS [m]", num(d.start_s, 6), num(d.end_s, 6)));
+    head.push_back("filter σ [m]");
+  }
+  TextTable table(head);
+  for (std::size_t f = 0; f < results.size(); ++f) {
+    const auto& r = results[f];
+    std::vector<std::string> row = {
+        filters[f].name, fmt::format("{}", j["filters"][f]["states"].get<int>()),
+        num(100 * r.fraction_inside, 3) + " %", num(100 * r.fraction_inside_outage, 3) + " %"};
+    for (const auto& d : r.outages) {
+      row.push_back(num(d.rms_horizontal_m, 4));
+      row.push_back(num(d.mean_sigma_horizontal_m, 4));
+    }
+    table.add_row(row);
+  }
+  table.print();
 }
 
 }  // namespace
@@ -232,6 +372,14 @@ void register_nav_mc_command(CLI::App& nav) {
   cmd->add_option("--truth-accel", a->truth_accel, "Truth accelerometer error model [m/s²]");
   cmd->add_option("--gyro-model", a->gyro_model, "Filter gyro error model [rad/s]");
   cmd->add_option("--accel-model", a->accel_model, "Filter accelerometer error model [m/s²]");
+  cmd->add_option("--truth-model", a->truth_model,
+                  "Truth models of both sensors: a model directory (latent imu -o DIR: "
+                  "gyro_models.txt, accel_models.txt) or GYRO_FILE,ACCEL_FILE");
+  cmd->add_option("--filter-model", a->filter_model,
+                  "Filter models of both sensors: a model directory or GYRO_FILE,ACCEL_FILE");
+  cmd->add_option("--compare", a->compare,
+                  "Several filter models on the same realisations: DIR or NAME=DIR entries, "
+                  "comma separated (e.g. gmwm=calib/,allan=allan/,wn=wn-only/)");
   cmd->add_option("--model-rate", a->model_rate_hz,
                   "Rate [Hz] of the models' per-sample parameters; default the IMU rate")
       ->check(positive_finite("Hz"));

@@ -46,6 +46,14 @@ LooselyCoupledEkf::LooselyCoupledEkf(const NavState& initial, const LooselyCoupl
   F_ss_ = s.F.bottomRightCorner(ns_, ns_);
   Qc_ = s.Qc;
   G_sensor_white_ = s.G.topRows(6);
+  dense_ = o.dense_propagation;
+  W_ = G_sensor_white_ * Qc_ * G_sensor_white_.transpose();
+  X_ = G_sensor_white_ * Qc_ * s.G.bottomRows(ns_).transpose();
+  Qss_ = s.G.bottomRows(ns_) * Qc_ * s.G.bottomRows(ns_).transpose();
+  ss_diagonal_ = F_ss_.isDiagonal(0.0);
+  C_ = Eigen::MatrixXd::Zero(nav_states, ns_);
+  Pc_.resize(nav_states, ns_);
+  U_.resize(nav_states, ns_);
   const Eigen::Index n = nav_states + ns_;
   G_ = Eigen::MatrixXd::Zero(n, q);
   G_.bottomRows(ns_) = s.G.bottomRows(ns_);
@@ -85,22 +93,35 @@ void LooselyCoupledEkf::predict(const ImuIncrement& raw) {
   const Eigen::Vector3d w_ie = omega_ie_n(p.lat_rad);
   const Eigen::Vector3d w_en = omega_en_n(p, s.v_n);
   const Eigen::Vector3d f_n = C * (imu.dv_b / dt);
+  Eigen::Matrix<double, 9, 9> A = Eigen::Matrix<double, 9, 9>::Zero();
+  A.block<3, 3>(0, 3).setIdentity();
+  A.block<3, 3>(3, 6) = skew(f_n);
+  A.block<3, 3>(3, 3) = -skew(2.0 * w_ie + w_en);
+  A(5, 2) += 2.0 * normal_gravity(p.lat_rad, p.h_m) / (std::sqrt(rn * re));
+  A.block<3, 3>(6, 6) = -skew(w_ie + w_en);
+  A(6, 4) = 1.0 / re;
+  A(7, 3) = -1.0 / rn;
+  A(8, 4) = -std::tan(p.lat_rad) / re;
+  A(6, 0) = -wgs84::omega_ie_rad_s * std::sin(p.lat_rad) / rn;
+  A(8, 0) = -wgs84::omega_ie_rad_s * std::cos(p.lat_rad) / rn;
+  if (dense_) {
+    // Channel errors enter through C_nb: accelerometers into δv̇, gyroscopes into ψ̇ (negated).
+    Eigen::Matrix<double, 9, 6> B = Eigen::Matrix<double, 9, 6>::Zero();
+    B.block<3, 3>(3, 3) = C;
+    B.block<3, 3>(6, 0) = -C;
+    predict_dense(A, B, dt);
+  } else {
+    predict_blocks(A, C, dt);
+  }
+  // The mechanisation already used the sensor-error estimate: the navigation errors' mean stays 0.
+  kf_.x().head(nav_states).setZero();
+}
+
+void LooselyCoupledEkf::predict_dense(const Eigen::Matrix<double, 9, 9>& A,
+                                      const Eigen::Matrix<double, 9, 6>& B, double dt) {
   const Eigen::Index n = state_dim();
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(n, n);
-  F.block<3, 3>(0, 3).setIdentity();
-  F.block<3, 3>(3, 6) = skew(f_n);
-  F.block<3, 3>(3, 3) = -skew(2.0 * w_ie + w_en);
-  F(5, 2) += 2.0 * normal_gravity(p.lat_rad, p.h_m) / (std::sqrt(rn * re));
-  F.block<3, 3>(6, 6) = -skew(w_ie + w_en);
-  F(6, 4) = 1.0 / re;
-  F(7, 3) = -1.0 / rn;
-  F(8, 4) = -std::tan(p.lat_rad) / re;
-  F(6, 0) = -wgs84::omega_ie_rad_s * std::sin(p.lat_rad) / rn;
-  F(8, 0) = -wgs84::omega_ie_rad_s * std::cos(p.lat_rad) / rn;
-  // Channel errors enter through C_nb: accelerometers into δv̇, gyroscopes into ψ̇ (negated).
-  Eigen::Matrix<double, 9, 6> B = Eigen::Matrix<double, 9, 6>::Zero();
-  B.block<3, 3>(3, 3) = C;
-  B.block<3, 3>(6, 0) = -C;
+  F.topLeftCorner(nav_states, nav_states) = A;
   if (ns_ > 0) {
     F.topRightCorner(nav_states, ns_) = B * M_;
     F.bottomRightCorner(ns_, ns_) = F_ss_;
@@ -111,8 +132,85 @@ void LooselyCoupledEkf::predict(const ImuIncrement& raw) {
   const Eigen::MatrixXd GQG = G_ * Qc_ * G_.transpose();
   const Eigen::MatrixXd Q = 0.5 * (Phi * GQG * Phi.transpose() + GQG) * dt;
   kf_.predict(Phi, Q);
-  // The mechanisation already used the sensor-error estimate: the navigation errors' mean stays 0.
-  kf_.x().head(nav_states).setZero();
+}
+
+void LooselyCoupledEkf::update_phi_ss(double dt) {
+  if (dt == Phi_ss_dt_) return;
+  Phi_ss_dt_ = dt;
+  if (ss_diagonal_) {
+    const Eigen::ArrayXd sdt = F_ss_.diagonal().array() * dt;
+    phi_ss_diag_ = (1.0 + sdt + 0.5 * sdt * sdt).matrix();
+  } else {
+    const Eigen::MatrixXd Sdt = F_ss_ * dt;
+    Phi_ss_ = Eigen::MatrixXd::Identity(ns_, ns_) + Sdt + 0.5 * Sdt * Sdt;
+  }
+}
+
+// Φ = [[Φ_a, Φ_c], [0, Φ_s]] with Φ_a = I + AΔt + ½(AΔt)², Φ_c = CΔt + ½(AC + CS)Δt²,
+// Φ_s = I + SΔt + ½(SΔt)² (C = B M: the channels' errors through C_nb; S = F_ss). With
+// P̃ = P + ½Δt GQcGᵀ:  P⁻_nn = (Φ_a P̃_nn + Φ_c P̃_sn) Φ_aᵀ + U Φ_cᵀ,  U = Φ_a P̃_ns + Φ_c P̃_ss,
+// P⁻_ns = U Φ_sᵀ,  P⁻_ss = Φ_s P̃_ss Φ_sᵀ;  then + ½Δt GQcGᵀ again.
+void LooselyCoupledEkf::predict_blocks(const Eigen::Matrix<double, 9, 9>& A,
+                                       const Eigen::Matrix3d& C_nb, double dt) {
+  using Mat9 = Eigen::Matrix<double, 9, 9>;
+  Eigen::MatrixXd& P = kf_.P();
+  const double h = 0.5 * dt;
+  const Mat9 Adt = A * dt;
+  const Mat9 Pa = Mat9::Identity() + Adt + 0.5 * Adt * Adt;
+  // G Qc Gᵀ's navigation block B W Bᵀ with B = [0; C_nb E_a; −C_nb E_g].
+  Mat9 Gnn = Mat9::Zero();
+  Gnn.block<3, 3>(3, 3) = C_nb * W_.block<3, 3>(3, 3) * C_nb.transpose();
+  Gnn.block<3, 3>(6, 6) = C_nb * W_.block<3, 3>(0, 0) * C_nb.transpose();
+  Gnn.block<3, 3>(3, 6) = -C_nb * W_.block<3, 3>(3, 0) * C_nb.transpose();
+  Gnn.block<3, 3>(6, 3) = Gnn.block<3, 3>(3, 6).transpose();
+  if (ns_ == 0) {
+    const Mat9 Pt = P + h * Gnn;
+    P.noalias() = Pa * Pt * Pa.transpose();
+    P += h * Gnn;
+    statespace::symmetrise(P);
+    return;
+  }
+  update_phi_ss(dt);
+  auto Pnn = P.topLeftCorner(nav_states, nav_states);
+  auto Pns = P.topRightCorner(nav_states, ns_);
+  auto Pss = P.bottomRightCorner(ns_, ns_);
+  // C and the cross block of G Qc Gᵀ, B X (rows 0–2 are zero in both).
+  C_.middleRows(3, 3).noalias() = C_nb * M_.bottomRows(3);
+  C_.bottomRows(3).noalias() = -C_nb * M_.topRows(3);
+  Pc_.noalias() = A * C_;
+  if (ss_diagonal_)
+    Pc_.noalias() += C_ * F_ss_.diagonal().asDiagonal();
+  else
+    Pc_.noalias() += C_ * F_ss_;
+  Pc_ = dt * C_ + (0.5 * dt * dt) * Pc_;
+  Pnn += h * Gnn;
+  Pns.middleRows(3, 3).noalias() += h * C_nb * X_.bottomRows(3);
+  Pns.bottomRows(3).noalias() -= h * C_nb * X_.topRows(3);
+  Pss += h * Qss_;
+
+  U_.noalias() = Pa * Pns;
+  U_.noalias() += Pc_ * Pss;
+  Mat9 V = Pa * Pnn;
+  V.noalias() += Pc_ * Pns.transpose();
+  Mat9 Nnn = V * Pa.transpose();
+  Nnn.noalias() += U_ * Pc_.transpose();
+  Pnn = Nnn + h * Gnn;
+  auto xs = kf_.x().tail(ns_);
+  if (ss_diagonal_) {
+    Pns.noalias() = U_ * phi_ss_diag_.asDiagonal();
+    Pss = (phi_ss_diag_ * phi_ss_diag_.transpose()).cwiseProduct(Pss);
+    xs = phi_ss_diag_.cwiseProduct(xs);
+  } else {
+    Pns.noalias() = U_ * Phi_ss_.transpose();
+    const Eigen::MatrixXd T = Phi_ss_ * Pss;
+    Pss.noalias() = T * Phi_ss_.transpose();
+    xs = Phi_ss_ * xs;
+  }
+  Pns.middleRows(3, 3).noalias() += h * C_nb * X_.bottomRows(3);
+  Pns.bottomRows(3).noalias() -= h * C_nb * X_.topRows(3);
+  Pss += h * Qss_;
+  P.bottomLeftCorner(ns_, nav_states) = Pns.transpose();
+  statespace::symmetrise(P);
 }
 
 statespace::UpdateInfo LooselyCoupledEkf::update_position(const Geodetic& antenna,

@@ -750,7 +750,30 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
   };
   for (const auto& c : run_cases) check(c);
   const std::string mc = "nav mc --trajectory {traj.csv} --runs 2 ";
+  // Model directories as latent imu -o writes them (--truth-model, --filter-model, --compare).
+  fs::create_directory(*data_ / "mdir");
+  write_text(*data_ / "mdir" / "gyro_models.txt", "# gyro\nWN(sigma2=1e-8)\n");
+  write_text(*data_ / "mdir" / "accel_models.txt", "WN(sigma2=1e-6)\n");
+  fs::create_directory(*data_ / "mdir_empty");
+  fs::create_directory(*data_ / "mdir_rate");
+  write_text(*data_ / "mdir_rate" / "gyro_models.txt", "WN(sigma2=1e-8)\n");
+  write_text(*data_ / "mdir_rate" / "summary.json", "{\"command\": \"imu\"}\n");
   const std::vector<Case> mc_cases = {
+      {"13", mc + "--compare {mdir} -o {new.json}", 1, "one filter model; compare at least two"},
+      {"13", mc + "--compare {mdir},{mdir} -o {new.json}", 1, "two filter models named 'mdir'"},
+      {"13", mc + "--compare {mdir},{mdir_empty} -o {new.json}", 2,
+       "holds neither gyro_models.txt nor accel_models.txt"},
+      {"13", mc + "--compare {mdir},{nosuch} -o {new.json}", 2, "No such file or directory"},
+      {"13", mc + "--compare a={mdir},={mdir} -o {new.json}", 1, "expected DIR or NAME=DIR"},
+      {"13", mc + "--compare {mdir},x={mdir} --gyro-model 'WN(sigma2=1)' -o {new.json}", 1,
+       "--compare gives the filter models"},
+      {"13", mc + "--filter-model {mdir} --accel-model 'WN(sigma2=1)' -o {new.json}", 1,
+       "not with --gyro-model/--accel-model"},
+      {"13", mc + "--truth-model {mdir} --truth-gyro 'WN(sigma2=1)' -o {new.json}", 1,
+       "not with --truth-gyro/--truth-accel"},
+      {"13", mc + "--filter-model {mdir_rate} -o {new.json}", 2, "has no rate_hz > 0"},
+      {"13", mc + "--filter-model {w.csv},{nosuch.txt} -o {new.json}", 2,
+       "No such file or directory"},
       {"13", mc + "--outage 0.01-5 -o {new.json}", 2,
        "outage [0.01, 5] s, expected start ≤ end inside the run"},
       {"13", mc + "--outage 0.02-0.01 -o {new.json}", 1, "expected START-END in seconds"},

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "latent/process/model.hpp"
 #include "testing/temp_dir.hpp"
 
 namespace latent::testing {
@@ -123,6 +124,34 @@ TEST_F(ImuCli, CalibratesSixAxesIntoADirectoryWithKalibrAndModelFiles) {
                                q("calib/accel_models.txt") + " -o " + q("mc.json"),
                            dir.path());
   EXPECT_EQ(nav.exit_code, 0) << nav.err;
+  // The calibration directory as a whole: truth and one of the compared filters, beside a
+  // white-noise-only filter, on the same realisations. The JSON names each filter with the
+  // directory's models, read at the directory's rate (summary.json).
+  fs::create_directory(dir / "wn");
+  std::ofstream(dir / "wn" / "gyro_models.txt") << "WN(sigma2=1e-6)\n";
+  std::ofstream(dir / "wn" / "accel_models.txt") << "WN(sigma2=1e-4)\n";
+  const auto cmp =
+      run_cli("nav mc --trajectory " + q("traj.csv") + " --runs 2 --truth-model " + q("calib") +
+                  " --compare gmwm=" + q("calib") + "," + q("wn") + " -o " + q("cmp.json"),
+              dir.path());
+  ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
+  EXPECT_NE(cmp.out.find("2 filter models on the same 2 runs"), std::string::npos) << cmp.out;
+  const auto cj = nlohmann::json::parse(read_file(dir / "cmp.json"));
+  ASSERT_EQ(cj["filters"].size(), 2u);
+  EXPECT_EQ(cj["filters"][0]["name"], "gmwm");
+  EXPECT_EQ(cj["filters"][1]["name"], "wn");
+  EXPECT_EQ(cj["filters"][1]["states"], 9);
+  EXPECT_EQ(cj["truth_gyro_models"], cj["filters"][0]["gyro_models"]);
+  {
+    // The filter's models are the file's lines (after "gyro_x: "), as parsed at 100 Hz.
+    const std::string lines = read_file(calib / "gyro_models.txt");
+    const auto x = lines.find("gyro_x: ");
+    ASSERT_NE(x, std::string::npos) << lines;
+    const std::string text = lines.substr(x + 8, lines.find('\n', x) - x - 8);
+    auto m = process::Model::parse(text);
+    m.set_rate_hz(100);
+    EXPECT_EQ(cj["filters"][0]["gyro_models"][0], m.to_string());
+  }
   const std::string gm = read_file(calib / "gyro_models.txt");
   EXPECT_EQ(std::count(gm.begin(), gm.end(), '\n'), 4) << gm;  // header + x, y, z
   // summary.csv: one row per datasheet row.

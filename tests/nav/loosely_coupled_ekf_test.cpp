@@ -126,6 +126,68 @@ TEST(NavLooselyCoupledEkf, EstimatesConstantSensorBiases) {
   EXPECT_LT(e.position_m.norm(), 0.1);
 }
 
+// The block-wise covariance propagation computes the dense product's Φ(P + ½ΔtGQGᵀ)Φᵀ + ½ΔtGQGᵀ:
+// run a dense and a block-wise filter side by side through 60 s of a turn with sensor biases and a
+// lever arm, a GNSS fix every second and a 20 s outage, and compare P and the state at the end.
+// Diagonal F_ss (RW, GM, RC) and DR's 2×2 blocks take different paths: both are run.
+TEST(NavLooselyCoupledEkf, BlockPropagationEqualsTheDenseProduct) {
+  const EmulateResult imu = emulate(testing::turn_trajectory(60, 100, origin));
+  for (const auto& [gyro, accel] :
+       {std::pair{"WN(sigma2=1e-8)+RW(gamma2=1e-12)+GM(beta=0.05,sigma2_gm=1e-9)+"
+                  "GM(beta=2,sigma2_gm=1e-8)",
+                  "WN(sigma2=1e-6)+RC(sigma2=1e-3)+GM(beta=0.02,sigma2_gm=1e-5)"},
+        std::pair{"WN(sigma2=1e-8)+DR(omega=1e-7)+GM(beta=0.05,sigma2_gm=1e-9)",
+                  "WN(sigma2=1e-6)+RW(gamma2=1e-9)+DR(omega=1e-6)"},
+        std::pair{"WN(sigma2=1e-8)", "WN(sigma2=1e-6)"}}) {
+    SCOPED_TRACE(gyro);
+    LooselyCoupledOptions o;
+    o.gyro_models = models(gyro, 100);
+    o.accel_models = models(accel, 100);
+    o.position_sigma_m = Eigen::Vector3d::Constant(0.5);
+    o.velocity_sigma_m_s = Eigen::Vector3d::Constant(0.05);
+    o.attitude_sigma_rad = Eigen::Vector3d::Constant(0.2 * deg);
+    o.lever_arm_b = Eigen::Vector3d(0.5, 0.2, -1.0);
+    LooselyCoupledEkf blocks(imu.reference[0], o);
+    o.dense_propagation = true;
+    LooselyCoupledEkf dense(imu.reference[0], o);
+    Eigen::Matrix<double, 6, 1> bias;
+    bias << 2e-4, -1e-4, 3e-4, 0.05, -0.03, 0.08;
+    Rng rng(5);
+    const Eigen::Matrix3d R = Eigen::Matrix3d::Identity() * 4e-4;
+    double worst_predict = 0.0;
+    for (std::size_t i = 1; i < imu.time_s.size(); ++i) {
+      ImuIncrement inc = imu.increment(i);
+      inc.dtheta_b += bias.head<3>() * inc.dt_s;
+      inc.dv_b += bias.tail<3>() * inc.dt_s;
+      blocks.predict(inc);
+      dense.predict(inc);
+      worst_predict = std::max(worst_predict, (blocks.P() - dense.P()).cwiseAbs().maxCoeff() /
+                                                  dense.P().cwiseAbs().maxCoeff());
+      const double t = imu.time_s[i];
+      if (i % 100 == 0 && !(t > 30 && t < 50)) {
+        const Eigen::Vector3d noise(rng.normal(), rng.normal(), rng.normal());
+        const NavState& truth = imu.reference[i];
+        const Geodetic measured = ned_to_geodetic(
+            truth.q_nb.toRotationMatrix() * o.lever_arm_b + 0.02 * noise, truth.position);
+        ASSERT_EQ(blocks.update_position(measured, R).status, Status::ok);
+        ASSERT_EQ(dense.update_position(measured, R).status, Status::ok);
+      }
+    }
+    ASSERT_EQ(blocks.state_dim(), dense.state_dim());
+    // Both compute the same sums in another order: agreement to a few hundred ulps of the
+    // largest element after 6000 steps (the filter is stable, rounding does not grow).
+    EXPECT_LT(worst_predict, 1e-11);
+    const Eigen::MatrixXd dP = blocks.P() - dense.P();
+    for (Eigen::Index i = 0; i < dP.rows(); ++i)
+      for (Eigen::Index j = 0; j < dP.cols(); ++j)
+        EXPECT_LE(std::abs(dP(i, j)), 1e-9 * std::sqrt(dense.P()(i, i) * dense.P()(j, j)) + 1e-300)
+            << "P(" << i << ", " << j << ")";
+    EXPECT_LT(geodetic_to_ned(blocks.state().position, dense.state().position).norm(), 1e-9);
+    EXPECT_LT((blocks.sensor_error_estimate() - dense.sensor_error_estimate()).norm(),
+              1e-9 * (1 + dense.sensor_error_estimate().norm()));
+  }
+}
+
 TEST(NavLooselyCoupledEkf, LeverArmMakesYawObservableWhenSpinningOnTheSpot) {
   // At rest, level, yawing at 0.2 rad/s: no horizontal specific force, so the yaw error is seen
   // only through the lever arm, whose NED image rotates (and so separates from δr).
@@ -293,6 +355,48 @@ TEST(NavMonteCarlo, NoiseRecordingWindowsHaveTheirMeanRemoved) {
   const MonteCarloResult r = monte_carlo(tr, {}, o);
   ASSERT_EQ(r.status, Status::ok) << r.message;
   EXPECT_LT(r.outages[0].rms_horizontal_m, 0.05);
+}
+
+// The comparison runs every filter on one realisation per run: filter k's numbers equal a
+// separate monte_carlo() with that filter, to the last bit, and the better model is the more
+// consistent one (the too-simple WN-only filter ignores a bias and its ANEES leaves the band).
+TEST(NavMonteCarlo, CompareRunsEveryFilterOnTheSameRealisations) {
+  const Trajectory tr = testing::turn_trajectory(20, 100, origin);
+  MonteCarloOptions o;
+  o.truth_gyro_models = models("RC(sigma2=1e-8)+WN(sigma2=1e-8)", 100);
+  o.truth_accel_models = models("RC(sigma2=1e-4)+WN(sigma2=1e-6)", 100);
+  o.filter.position_sigma_m = Eigen::Vector3d::Constant(0.1);
+  o.filter.lever_arm_b = Eigen::Vector3d(0.3, 0, -0.5);
+  o.runs = 8;
+  o.outages = {{5.0, 10.0}};
+  o.threads = 2;
+  std::vector<FilterUnderTest> filters(2, FilterUnderTest{"truth", o.filter});
+  filters[0].options.gyro_models = o.truth_gyro_models;
+  filters[0].options.accel_models = o.truth_accel_models;
+  filters[1].name = "wn";
+  filters[1].options.gyro_models = models("WN(sigma2=1e-8)", 100);
+  filters[1].options.accel_models = models("WN(sigma2=1e-6)", 100);
+  const std::vector<MonteCarloResult> both = monte_carlo_compare(tr, {}, o, filters);
+  ASSERT_EQ(both.size(), 2u);
+  for (std::size_t f = 0; f < 2; ++f) {
+    SCOPED_TRACE(filters[f].name);
+    o.filter = filters[f].options;
+    const MonteCarloResult alone = monte_carlo(tr, {}, o);
+    ASSERT_EQ(alone.status, Status::ok) << alone.message;
+    ASSERT_EQ(both[f].epochs.size(), alone.epochs.size());
+    for (std::size_t k = 0; k < alone.epochs.size(); ++k) {
+      EXPECT_EQ(both[f].epochs[k].anees, alone.epochs[k].anees) << k;
+      EXPECT_EQ(both[f].epochs[k].rms_position_m, alone.epochs[k].rms_position_m) << k;
+    }
+    EXPECT_EQ(both[f].outages[0].rms_horizontal_m, alone.outages[0].rms_horizontal_m);
+  }
+  // The filters saw the same initial errors: the first epoch (before any update or bias effect)
+  // has the same errors.
+  EXPECT_EQ(both[0].epochs[0].rms_position_m, both[1].epochs[0].rms_position_m);
+  EXPECT_GT(both[0].fraction_inside, both[1].fraction_inside);
+  filters[1].options.lever_arm_b = Eigen::Vector3d::Zero();
+  EXPECT_THROW(monte_carlo_compare(tr, {}, o, filters), InvalidArgument);
+  EXPECT_THROW(monte_carlo_compare(tr, {}, o, {}), InvalidArgument);
 }
 
 TEST(NavLooselyCoupledEkf, RefusesModelsForTheWrongNumberOfAxes) {

@@ -9,9 +9,15 @@
 //   δv̇ = [f^n×] ψ − [(2ω_ie + ω_en)×] δv + (2γ/(R+h)) δr_D e_D + C_nb e_a
 //   ψ̇ = −[ω_in×] ψ + ∂ω_in/∂(δr_N, δv) − C_nb e_g
 // discretised per IMU step as Φ = I + FΔt + ½(FΔt)², Q = ½(Φ G Qc Gᵀ Φᵀ + G Qc Gᵀ)Δt.
+// P⁻ = Φ(P + ½Δt GQcGᵀ)Φᵀ + ½Δt GQcGᵀ is computed block-wise (docs/navigation.md "Covariance
+// propagation"): F's sensor block is block-diagonal per channel and nothing feeds back from the
+// navigation states into the sensor states, so the product costs O(9·n_s²) instead of
+// O((9+n_s)³) per step, with the same Φ and Q (no decimation; checked against the dense product
+// in LooselyCoupledEkf.BlockPropagationEqualsTheDenseProduct).
 // The mechanisation runs on increments corrected by the current sensor-error estimate; after each
 // GNSS update δr, δv, ψ are fed back into it and reset to zero (the sensor states are kept: they
 // are the estimate the corrections use). Updates are Joseph-form (statespace::KalmanFilter).
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,6 +41,9 @@ struct LooselyCoupledOptions {
   Eigen::Vector3d velocity_sigma_m_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d attitude_sigma_rad = Eigen::Vector3d::Zero();
   MechanisationOptions mechanisation;
+  // Propagate P with the dense (9+n_s)³ products instead of the block-wise ones: the same Φ and
+  // Q, for the test and the benchmark that compare the two.
+  bool dense_propagation = false;
 };
 
 class LooselyCoupledEkf {
@@ -73,6 +82,22 @@ class LooselyCoupledEkf {
   Eigen::MatrixXd G_;               // (9+ns) × q, nav rows rewritten each step
   Eigen::MatrixXd G_sensor_white_;  // 6 × q: the channels' white noise columns
   Eigen::MatrixXd Qc_;              // q × q
+  bool dense_ = false;
+  // Block-wise propagation: the constant parts of G Qc Gᵀ, and Φ_ss for the last Δt (a vector
+  // when F_ss is diagonal, the usual case: RW, GM, RC; a matrix with DR's 2×2 blocks).
+  Eigen::Matrix<double, 6, 6> W_ = Eigen::Matrix<double, 6, 6>::Zero();  // G_w Qc G_wᵀ
+  Eigen::MatrixXd X_;                                                    // 6 × ns: G_w Qc G_sᵀ
+  Eigen::MatrixXd Qss_;                                                  // ns × ns: G_s Qc G_sᵀ
+  bool ss_diagonal_ = true;
+  Eigen::VectorXd phi_ss_diag_;  // Φ_ss when diagonal
+  Eigen::MatrixXd Phi_ss_;       // Φ_ss otherwise
+  double Phi_ss_dt_ = 0.0;
+  Eigen::MatrixXd C_, Pc_, U_;  // work space, 9 × ns
+
+  void predict_dense(const Eigen::Matrix<double, 9, 9>& A, const Eigen::Matrix<double, 9, 6>& B,
+                     double dt);
+  void predict_blocks(const Eigen::Matrix<double, 9, 9>& A, const Eigen::Matrix3d& C_nb, double dt);
+  void update_phi_ss(double dt);
 
   // After an update: δr, δv, ψ into the mechanisation, then reset.
   void feed_back();

@@ -84,4 +84,19 @@ struct MonteCarloResult {
 MonteCarloResult monte_carlo(const Trajectory& trajectory, const EmulateOptions& imu,
                              const MonteCarloOptions& options);
 
+// Several filters on the same realisations (the seed's comparison, `nav mc --compare`): per run,
+// the sensor errors, the initial errors and the GNSS noise are drawn once (exactly as
+// monte_carlo() draws them, so filter k's result equals monte_carlo() with options.filter =
+// filters[k]) and every filter runs on them. The filters differ in their sensor-error models
+// only: their initial σ and lever arm must equal filters[0]'s (InvalidArgument otherwise);
+// options.filter is ignored.
+struct FilterUnderTest {
+  std::string name;
+  LooselyCoupledOptions options;
+};
+std::vector<MonteCarloResult> monte_carlo_compare(const Trajectory& trajectory,
+                                                  const EmulateOptions& imu,
+                                                  const MonteCarloOptions& options,
+                                                  const std::vector<FilterUnderTest>& filters);
+
 }  // namespace latent::nav
