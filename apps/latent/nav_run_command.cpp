@@ -25,6 +25,7 @@ constexpr double deg = std::numbers::pi / 180.0;
 
 struct NavRunArgs {
   std::string trajectory, imu, gnss, origin, gyro_model, accel_model, lever_arm, output, errors;
+  std::string filter_model;
   double gnss_sigma_m = 0.02;
   double model_rate_hz = 0.0;
 };
@@ -43,8 +44,13 @@ void run(const NavRunArgs& a) {
   const Eigen::Vector3d lever = a.lever_arm.empty() ? Eigen::Vector3d::Zero()
                                                     : three_numbers("--lever-arm", a.lever_arm,
                                                                     "x,y,z [m] in the body frame");
+  if (!a.filter_model.empty() && !(a.gyro_model.empty() && a.accel_model.empty()))
+    throw UsageError("--filter-model gives both sensors' filter models: not with "
+                     "--gyro-model/--accel-model");
   if (validate_only()) return;
   std::vector<std::string> inputs = {a.trajectory, a.imu};
+  if (!a.filter_model.empty())
+    for (const auto& f : sensor_model_files(a.filter_model)) inputs.push_back(f);
   if (!a.gnss.empty()) inputs.push_back(a.gnss);
   for (const auto* m : {&a.gyro_model, &a.accel_model})
     for (const auto& f : model_arg_files(*m)) inputs.push_back(f);
@@ -60,8 +66,14 @@ void run(const NavRunArgs& a) {
                                                 : 1.0 / (imu.time_s.front() - tr.time_s.front());
   const double model_rate = a.model_rate_hz > 0 ? a.model_rate_hz : imu_rate;
   nav::InsRunOptions o;
-  o.filter.gyro_models = axis_models("--gyro-model", a.gyro_model, model_rate);
-  o.filter.accel_models = axis_models("--accel-model", a.accel_model, model_rate);
+  if (!a.filter_model.empty()) {
+    const SensorModels m = sensor_models("--filter-model", a.filter_model, model_rate);
+    o.filter.gyro_models = m.gyro;
+    o.filter.accel_models = m.accel;
+  } else {
+    o.filter.gyro_models = axis_models("--gyro-model", a.gyro_model, model_rate);
+    o.filter.accel_models = axis_models("--accel-model", a.accel_model, model_rate);
+  }
   o.filter.lever_arm_b = lever;
   o.gnss_sigma_m = a.gnss_sigma_m;
   const std::vector<nav::GnssFix> gnss =
@@ -198,6 +210,9 @@ void register_nav_run_command(CLI::App& nav) {
                   "three axes or 3 (x, y, z)");
   cmd->add_option("--accel-model", a->accel_model,
                   "Accelerometer error model [m/s²], as --gyro-model");
+  cmd->add_option("--filter-model", a->filter_model,
+                  "Both sensors' models: a model directory (latent imu -o DIR: gyro_models.txt, "
+                  "accel_models.txt; its summary.json's rate) or GYRO_FILE,ACCEL_FILE");
   cmd->add_option("--model-rate", a->model_rate_hz,
                   "Rate [Hz] of the models' per-sample parameters; default the IMU rate")
       ->check(positive_finite("Hz"));

@@ -747,6 +747,12 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
       {"13", run + "--gnss {gnss_ok.csv} --gnss-sigma 0 -o {new.csv}", 1,
        "expected a finite number > 0 [m]"},
       {"13", "nav run --imu {traj_imu.csv} -o {new.csv}", 1, "--trajectory is required"},
+      {"13", run + "--filter-model {m2.txt},{m2.txt} -o {new.csv}", 2, "the wrong number of axes"},
+      {"13", run + "--filter-model {adir} -o {new.csv}", 2,
+       "holds neither gyro_models.txt nor accel_models.txt"},
+      {"13", run + "--filter-model {adir} --gyro-model 'WN(sigma2=1)' -o {new.csv}", 1,
+       "not with --gyro-model/--accel-model"},
+      {"13", run + "--filter-model x -o {new.csv}", 2, "--filter-model 'x': No such file"},
   };
   for (const auto& c : run_cases) check(c);
   const std::string mc = "nav mc --trajectory {traj.csv} --runs 2 ";

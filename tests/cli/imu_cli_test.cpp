@@ -152,6 +152,16 @@ TEST_F(ImuCli, CalibratesSixAxesIntoADirectoryWithKalibrAndModelFiles) {
     m.set_rate_hz(100);
     EXPECT_EQ(cj["filters"][0]["gyro_models"][0], m.to_string());
   }
+  // nav run takes the directory too (pure inertial over the emulated, noise-free IMU).
+  ASSERT_EQ(run_cli("nav emulate --trajectory " + q("traj.csv") + " -o " + q("imu.csv"),
+                    dir.path())
+                .exit_code,
+            0);
+  const auto nr = run_cli("nav run --trajectory " + q("traj.csv") + " --imu " + q("imu.csv") +
+                              " --filter-model " + q("calib") + " -o " + q("est.csv"),
+                          dir.path());
+  EXPECT_EQ(nr.exit_code, 0) << nr.err;
+  EXPECT_TRUE(fs::is_regular_file(dir / "est.csv"));
   const std::string gm = read_file(calib / "gyro_models.txt");
   EXPECT_EQ(std::count(gm.begin(), gm.end(), '\n'), 4) << gm;  // header + x, y, z
   // summary.csv: one row per datasheet row.
