@@ -1,6 +1,7 @@
 #include "latent/nav/loosely_coupled_ekf.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -23,6 +24,45 @@ void check_models(const std::vector<process::Model>& m, const char* what) {
 
 }  // namespace
 
+process::Model filter_channel_model(const process::Model& m, std::vector<std::string>* folded) {
+  const double f = m.rate_hz();
+  double white = 0.0;  // long-run variance per sample of the folded components
+  process::Model out;
+  std::optional<std::size_t> wn;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const auto& c = m[k];
+    const std::string code(c.code());
+    double lrv = -1.0;
+    if (code == "GM" && c.has_values() && f > 0) {
+      const double phi = std::exp(-c.values()(0) / f);
+      if (phi < std::exp(-1.0)) lrv = c.values()(1) * (1.0 + phi) / (1.0 - phi);
+    } else if (code == "AR1" && c.has_values()) {
+      const double phi = c.values()(0);
+      if (phi < std::exp(-1.0)) lrv = c.values()(1) / ((1.0 - phi) * (1.0 - phi));
+    }
+    if (lrv >= 0.0) {
+      white += lrv;
+      if (folded) folded->push_back(c.to_string());
+      continue;
+    }
+    if (code == "WN") wn = out.size();
+    out.add(c.clone());
+  }
+  if (white > 0.0) {
+    if (wn) {
+      Eigen::VectorXd v = out[*wn].values();
+      v(0) += white;
+      out[*wn].set_values(v);
+    } else {
+      process::Model w = process::Model::parse("WN(sigma2=1)");
+      w.set_values(Eigen::VectorXd::Constant(1, white));
+      out.add(w[0].clone());
+    }
+  }
+  out.set_rate_hz(f);
+  return out;
+}
+
 LooselyCoupledEkf::LooselyCoupledEkf(const NavState& initial, const LooselyCoupledOptions& o)
     : mech_(initial, o.mechanisation), lever_arm_b_(o.lever_arm_b) {
   check_models(o.gyro_models, "gyroscopes");
@@ -35,9 +75,9 @@ LooselyCoupledEkf::LooselyCoupledEkf(const NavState& initial, const LooselyCoupl
   base.system.Qc = Eigen::MatrixXd::Zero(6, 6);
   std::vector<statespace::SensorError> errors;
   for (std::size_t a = 0; a < o.gyro_models.size(); ++a)
-    errors.push_back({o.gyro_models[a], static_cast<Eigen::Index>(a)});
+    errors.push_back({filter_channel_model(o.gyro_models[a]), static_cast<Eigen::Index>(a)});
   for (std::size_t a = 0; a < o.accel_models.size(); ++a)
-    errors.push_back({o.accel_models[a], static_cast<Eigen::Index>(3 + a)});
+    errors.push_back({filter_channel_model(o.accel_models[a]), static_cast<Eigen::Index>(3 + a)});
   const statespace::Augmented aug = statespace::augment(base, errors);
   const auto& s = aug.model.system;
   ns_ = s.F.rows() - 6;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "latent/core/distributions.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/random.hpp"
 #include "latent/nav/ins_run.hpp"
@@ -397,6 +398,59 @@ TEST(NavMonteCarlo, CompareRunsEveryFilterOnTheSameRealisations) {
   filters[1].options.lever_arm_b = Eigen::Vector3d::Zero();
   EXPECT_THROW(monte_carlo_compare(tr, {}, o, filters), InvalidArgument);
   EXPECT_THROW(monte_carlo_compare(tr, {}, o, {}), InvalidArgument);
+}
+
+TEST(NavLooselyCoupledEkf, ComponentsFasterThanOneSampleRunAsWhiteNoiseOfTheirLongRunVariance) {
+  auto m = process::Model::parse(
+      "WN(sigma2=1e-6)+GM(beta=183,sigma2_gm=3.7e-5)+GM(beta=0.05,sigma2_gm=1e-8)+RW(gamma2=1e-12)");
+  m.set_rate_hz(100);
+  std::vector<std::string> folded;
+  const process::Model r = filter_channel_model(m, &folded);
+  ASSERT_EQ(folded.size(), 1u);
+  const double phi = std::exp(-1.83);
+  ASSERT_EQ(r.size(), 3u);  // WN, the slow GM, RW
+  EXPECT_EQ(r[0].code(), "WN");
+  EXPECT_NEAR(r[0].values()(0), 1e-6 + 3.7e-5 * (1 + phi) / (1 - phi), 1e-18);
+  EXPECT_EQ(r[1].code(), "GM");
+  EXPECT_DOUBLE_EQ(r[1].values()(0), 0.05);
+  EXPECT_EQ(r.rate_hz(), 100.0);
+  // No WN in the model: one is added. An AR1 with φ < e⁻¹ (also negative) folds, φ = 0.9 not.
+  auto a = process::Model::parse("AR1(phi=-0.3,sigma2=2e-6)+AR1(phi=0.9,sigma2=1e-6)");
+  a.set_rate_hz(50);
+  const process::Model ra = filter_channel_model(a);
+  ASSERT_EQ(ra.size(), 2u);
+  EXPECT_EQ(ra[0].code(), "AR1");
+  EXPECT_EQ(ra[1].code(), "WN");
+  EXPECT_NEAR(ra[1].values()(0), 2e-6 / (1.3 * 1.3), 1e-18);
+  // One sample exactly (β = f, φ = e⁻¹) is kept as a state.
+  auto edge = process::Model::parse("GM(beta=100,sigma2_gm=1e-6)");
+  edge.set_rate_hz(100);
+  EXPECT_EQ(filter_channel_model(edge)[0].code(), "GM");
+}
+
+// Gyros whose noise is mostly a GM with T_c = 3.1 ms at 100 Hz (the ADIS16405's gyro_z fit; as a
+// state, the step's second-order Φ would be 1 − 3.18 + 3.18²/2 = 2.9: unstable): with the filter
+// model equal to the truth, the horizontal drift at the end of a 10 s outage matches the
+// filter's σ. R = 60 runs: RMS²/σ² ~ χ²(2R)/(2R) (2 horizontal axes per run, the filter's σ is
+// the same every run), so RMS/σ lies in [√(χ²₀.₀₀₅(120)/120), √(χ²₀.₉₉₅(120)/120)] =
+// [0.822, 1.166] with probability 0.99.
+TEST(NavMonteCarlo, AGyroGaussMarkovFasterThanOneSampleKeepsTheFilterConsistent) {
+  const Trajectory tr = testing::turn_trajectory(25, 100, origin);
+  MonteCarloOptions o;
+  o.truth_gyro_models = models("GM(beta=318,sigma2_gm=5.8e-5)+RW(gamma2=3e-12)", 100);
+  o.truth_accel_models = models("GM(beta=170,sigma2_gm=1.5e-3)+WN(sigma2=1e-5)", 100);
+  o.filter.gyro_models = o.truth_gyro_models;
+  o.filter.accel_models = o.truth_accel_models;
+  o.filter.position_sigma_m = Eigen::Vector3d::Constant(0.05);
+  o.filter.velocity_sigma_m_s = Eigen::Vector3d::Constant(0.02);
+  o.filter.attitude_sigma_rad = Eigen::Vector3d::Constant(0.05 * deg);
+  o.runs = 60;
+  o.outages = {{12.0, 22.0}};
+  const MonteCarloResult r = monte_carlo(tr, {}, o);
+  ASSERT_EQ(r.status, Status::ok) << r.message;
+  const double ratio = r.outages[0].rms_horizontal_m / r.outages[0].mean_sigma_horizontal_m;
+  EXPECT_GT(ratio, std::sqrt(chi2_quantile(0.005, 120.0) / 120.0));
+  EXPECT_LT(ratio, std::sqrt(chi2_quantile(0.995, 120.0) / 120.0));
 }
 
 TEST(NavLooselyCoupledEkf, RefusesModelsForTheWrongNumberOfAxes) {

@@ -29,10 +29,21 @@
 
 namespace latent::nav {
 
+// The model the filter runs for one channel (docs/navigation.md "Sensor states"): a GM or AR1
+// component whose correlation time is below one sample at the model's rate (φ < e⁻¹) becomes
+// white noise with the same long-run variance — GM: σ²(1+φ)/(1−φ), AR1: σ²/(1−φ)² per sample —
+// added to the model's WN (or a new WN). Such a state would decay within one IMU step, where the
+// step's second-order Φ and trapezoidal Q are wrong (at βΔt = 1.8, Φ = 0.84 for e^{−1.8} = 0.16)
+// and what the mechanisation integrates is its long-run variance. Other components are kept.
+// `folded` (if given) receives the folded components' text.
+process::Model filter_channel_model(const process::Model& m,
+                                    std::vector<std::string>* folded = nullptr);
+
 struct LooselyCoupledOptions {
   // Sensor-error models per body axis x, y, z, with values (per-sample at their rate_hz, signal
   // unit rad/s for the gyros and m/s² for the accelerometers). Empty = no error modelled for that
-  // sensor; otherwise exactly 3 (InvalidArgument names the count).
+  // sensor; otherwise exactly 3 (InvalidArgument names the count). The filter runs
+  // filter_channel_model() of each.
   std::vector<process::Model> gyro_models;
   std::vector<process::Model> accel_models;
   Eigen::Vector3d lever_arm_b = Eigen::Vector3d::Zero();  // IMU → GNSS antenna, body frame [m]
