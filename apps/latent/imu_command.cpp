@@ -165,6 +165,7 @@ void run(InputArgs in, const ImuArgs& a) {
   }
   const double write_s = seconds_since(t2);
   print_result(a, result);
+  for (const auto& w : cal.warnings) fmt::print(stderr, "latent: warning: {}\n", w);
   fmt::print(stderr,
              "latent: calibrated {} ax{}s of {} ({} samples at {} Hz): read {} s, Allan + "
              "selection {} s, write {} s, total {} s{}\n",

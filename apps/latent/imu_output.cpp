@@ -110,6 +110,7 @@ ImuResult make_result(const ImuArgs& a, const std::string& path,
   j["model"] = a.model;
   j["criterion"] = a.criterion;
   j["settings"] = gmwm_settings_json(a.g);
+  j["warnings"] = cal.warnings;
   std::vector<std::pair<std::string, std::string>> gyro_lines, accel_lines;
   for (std::size_t i = 0; i < cal.axes.size(); ++i) {
     const auto& c = cal.axes[i];

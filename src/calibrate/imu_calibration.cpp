@@ -96,9 +96,13 @@ WhiteNoise white_noise_density(const gmwm::Fit& fit, double confidence) {
     } else if (code == "GM") {
       const double beta = c.values()(0), s2 = c.values()(1);
       if (!(beta > 0.0) || 1.0 / beta > 1.0 / f) continue;  // T_c > Δt: not white at τ ≥ Δt
-      S += 2.0 * s2 / beta;  // its low-frequency PSD q/β² = 2σ²_gm/β
-      grad(off) += -2.0 * s2 / (beta * beta);
-      grad(off + 1) += 2.0 / beta;
+      // The sampled AR1's long-run variance σ²(1+φ)/(1−φ), φ = e^{−β/f}, is what the Allan
+      // variance sees at n ≫ T_c f samples: AV(n) → LRV/n = N²/τ with N² = LRV/f. The continuous
+      // PSD 2σ²_gm/β is its limit for β ≪ f, and 20–42 % smaller at βΔt = 1.8–3.2.
+      const double phi = std::exp(-beta / f), g = (1.0 + phi) / (1.0 - phi);
+      S += s2 * g / f;
+      grad(off) += s2 / f * (2.0 / ((1.0 - phi) * (1.0 - phi))) * (-phi / f);
+      grad(off + 1) += g / f;
       w.folded_gm.push_back(k);
       any = true;
     }
@@ -209,6 +213,19 @@ ImuCalibration calibrate_imu(const std::vector<AxisInput>& axes,
     }
   }
   for (const auto& a : c.axes) add_rows(a, c.datasheet);
+  // The two white-noise estimates measure one thing: a wide disagreement means the selected
+  // model does not follow the Allan deviation where the white noise dominates.
+  for (const auto& row : c.datasheet) {
+    if (row.symbol != "N" || !row.gmwm || !row.allan || !(*row.allan > 0.0)) continue;
+    const double r = row.gmwm->value / *row.allan;
+    if (r >= 1.0 - kWhiteNoiseDisagreement && r <= 1.0 + kWhiteNoiseDisagreement) continue;
+    c.warnings.push_back(fmt::format(
+        "{}: the selected model's white-noise density N = {:.4g} {} is {:.0f} % {} the Allan "
+        "read-off {:.4g}: the model does not follow the Allan deviation around τ = 1 s (the "
+        "smallest scales weigh most in the fit); look at the fit in the report, or give --model",
+        row.column, row.gmwm->value, row.unit, 100.0 * std::abs(r - 1.0),
+        r > 1.0 ? "above" : "below", *row.allan));
+  }
   return c;
 }
 

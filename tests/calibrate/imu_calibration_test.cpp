@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include <gtest/gtest.h>
 
@@ -116,18 +117,29 @@ gmwm::Fit fit_of(const char* text) {
 }
 
 TEST(ImuCalibration, AGmFasterThanOneSampleCountsAsWhiteNoise) {
-  // T_c = 5 ms < Δt = 10 ms: white on every Allan scale, density √(2σ²_gm/β).
+  // T_c = 5 ms < Δt = 10 ms: white on every Allan scale, density √(σ²(1+φ)/((1−φ)f)), the
+  // sampled AR1's long-run variance (φ = e⁻², 1.31·σ² against the continuous 2σ²f/β = 1.0·σ²).
   auto f = fit_of("GM(beta=200,sigma2_gm=1e-4)+RW(gamma2=1e-12)");
   auto w = white_noise_density(f, 0.95);
   ASSERT_TRUE(w.found);
-  EXPECT_DOUBLE_EQ(w.value, std::sqrt(2e-4 / 200));
+  const double phi = std::exp(-2.0), lrv = 1e-4 * (1 + phi) / (1 - phi);
+  EXPECT_DOUBLE_EQ(w.value, std::sqrt(lrv / 100));
+  // It is the model's own Allan deviation in the white-noise regime: AV(n)·τ at n = 1000 samples
+  // (the RW's share there is γ²n/3·τ = 3e-8 of N² = 1.3e-6: negligible).
+  {
+    auto m = process::Model::parse("GM(beta=200,sigma2_gm=1e-4)");
+    m.set_rate_hz(100);
+    const double n = 1000;
+    const double av = m.allan_variance(std::span<const double>(&n, 1))(0);
+    EXPECT_NEAR(std::sqrt(av * n / 100) / w.value, 1.0, 2e-3);
+  }
   ASSERT_EQ(w.folded_gm.size(), 1u);
   EXPECT_TRUE(std::isnan(w.low));  // a zero covariance gives no interval
   // With a WN the densities add in power; its interval follows Cov(θ̂) by the delta method.
   f = fit_of("WN(sigma2=1e-4)+GM(beta=200,sigma2_gm=1e-4)");
   f.covariance(0, 0) = 1e-12;
   w = white_noise_density(f, 0.95);
-  const double S = 1e-4 / 100 + 2e-4 / 200;
+  const double S = 1e-4 / 100 + lrv / 100;
   EXPECT_DOUBLE_EQ(w.value, std::sqrt(S));
   const double sd = 0.5 * (1.0 / 100) / S * 1e-6;  // ∂ln N/∂σ²_WN · SE
   EXPECT_NEAR(std::log(w.high / w.value), 1.959963984540054 * sd, 1e-9);

@@ -82,9 +82,16 @@ struct DatasheetRow {
   std::optional<double> allan;   // the IEEE 952 read-off
 };
 
+// The relative difference between the GMWM's and the Allan read-off's white-noise density above
+// which calibrate_imu warns.
+inline constexpr double kWhiteNoiseDisagreement = 0.25;
+
 struct ImuCalibration {
   std::vector<AxisCalibration> axes;
   std::vector<DatasheetRow> datasheet;
+  // Per axis whose GMWM N and Allan read-off N differ by more than kWhiteNoiseDisagreement
+  // (relative): the message names the column, both values and what to do.
+  std::vector<std::string> warnings;
 };
 
 // Throws InvalidArgument for no axes, non-finite samples, mismatched options, or what
@@ -94,7 +101,8 @@ ImuCalibration calibrate_imu(const std::vector<AxisInput>& axes,
 
 // The white-noise density [unit/√Hz] of a fit on every τ ≥ Δt: the WN's √(σ²/f) together with every
 // GM whose correlation time is below one sample interval (its spectrum is flat up to β/2π > f/2π,
-// so on the Allan and wavelet scales it is white noise of density √(2σ²_gm/β); a MEMS IMU's
+// so on the Allan and wavelet scales it is white noise of density √(σ²_gm(1+φ)/((1−φ)f)), φ =
+// e^{−β/f}, its long-run variance per sample over f, → √(2σ²_gm/β) for β ≪ f; a MEMS IMU's
 // decimation filter makes one: ADIS16405 at 100 Hz, T_c ≈ 5 ms). Interval by the delta method on
 // ln N from Cov(θ̂) (held parameters fixed). `found` false when there is neither.
 struct WhiteNoise {
