@@ -41,7 +41,7 @@ struct NavMcArgs {
   std::int64_t runs = 200;
   std::uint64_t seed = 1;
   int threads = 0;
-  std::string output, epochs;
+  std::string output, epochs, report;
 };
 
 std::pair<double, double> parse_outage(const std::string& text) {
@@ -100,6 +100,7 @@ void run(const NavMcArgs& a) {
     throw UsageError("-o " + a.output + ": expected a file name ending in .json, or -");
   if (!a.epochs.empty() && a.epochs != "-" && std::filesystem::path(a.epochs).extension() != ".csv")
     throw UsageError("--epochs " + a.epochs + ": expected a file name ending in .csv, or -");
+  check_report_arg(a.report);
   nav::TrajectoryReadOptions read;
   if (!a.origin.empty()) {
     const Eigen::Vector3d o = three_numbers("--origin", a.origin, "lat,lon,h [deg,deg,m]");
@@ -144,7 +145,7 @@ void run(const NavMcArgs& a) {
   for (const auto* m : {&a.truth_model, &a.filter_model})
     if (!m->empty())
       for (const auto& f : sensor_model_files(*m)) inputs.push_back(f);
-  check_output_paths({{"-o", a.output}, {"--epochs", a.epochs}}, inputs);
+  check_output_paths({{"-o", a.output}, {"--epochs", a.epochs}, {"--report", a.report}}, inputs);
   require_input_file(a.trajectory, "--trajectory");
   if (!a.noise_recording.empty()) {
     require_input_file(a.noise_recording, "--noise-recording");
@@ -242,10 +243,30 @@ void run(const NavMcArgs& a) {
                       {"rms_horizontal_m", d.rms_horizontal_m},
                       {"mean_sigma_horizontal_m", d.mean_sigma_horizontal_m}});
     j["outages"] = outs;
+    // Per epoch, for the report (the CSV has the same and more).
+    nlohmann::json e;
+    for (const char* k : {"anees", "rms_N", "rms_E", "rms_D", "sigma_N", "sigma_E", "sigma_D",
+                          "coverage_position", "coverage_velocity", "coverage_attitude"})
+      e[k] = nlohmann::json::array();
+    for (const auto& ep : r.epochs) {
+      e["anees"].push_back(ep.anees);
+      for (int k = 0; k < 3; ++k) {
+        e[std::string("rms_") + "NED"[k]].push_back(ep.rms_position_m[k]);
+        e[std::string("sigma_") + "NED"[k]].push_back(ep.mean_sigma_position_m[k]);
+      }
+      e["coverage_position"].push_back(ep.coverage_position);
+      e["coverage_velocity"].push_back(ep.coverage_velocity);
+      e["coverage_attitude"].push_back(ep.coverage_attitude);
+    }
+    j["epochs"] = e;
     return j;
   };
   nlohmann::json j;
   j["command"] = "nav mc";
+  j["trajectory"] = a.trajectory;
+  j["span_s"] = span;
+  j["gnss_rate_hz"] = a.gnss_rate_hz;
+  j["gnss_sigma_m"] = a.gnss_sigma_m;
   j["runs"] = r0.runs;
   j["seed"] = a.seed;
   j["seconds"] = r0.seconds;
@@ -254,6 +275,13 @@ void run(const NavMcArgs& a) {
   j["truth_gyro_models"] = models_json(o.truth_gyro_models);
   j["truth_accel_models"] = models_json(o.truth_accel_models);
   j["noise_recording"] = a.noise_recording;
+  j["epochs"] = {{"t_s", nlohmann::json::array()}, {"in_outage", nlohmann::json::array()}};
+  for (const auto& ep : r0.epochs) {
+    j["epochs"]["t_s"].push_back(ep.time_s);
+    j["epochs"]["in_outage"].push_back(ep.in_outage);
+  }
+  j["outage_intervals"] = nlohmann::json::array();
+  for (const auto& [x, y] : o.outages) j["outage_intervals"].push_back({x, y});
   j["filters"] = nlohmann::json::array();
   for (std::size_t f = 0; f < results.size(); ++f) j["filters"].push_back(filter_json(f));
   if (results.size() == 1) {  // one filter: its summary at the top level, too
@@ -311,8 +339,10 @@ void run(const NavMcArgs& a) {
     }
     return t;
   };
+  const std::string html = report_html(a.report, j);
   if (!a.output.empty()) write_output(a.output, j.dump(2) + "\n");
   if (!a.epochs.empty()) io::write_csv(a.epochs, csv());
+  if (!html.empty()) write_output(a.report, html);
   if (a.output == "-" || a.epochs == "-") return;
   if (results.size() == 1) {
     fmt::print(
@@ -420,5 +450,6 @@ void register_nav_mc_command(CLI::App& nav) {
       ->check(file_name());
   cmd->add_option("--epochs", a->epochs, "Per-epoch statistics CSV (with units)")
       ->check(file_name());
+  add_report_option(*cmd, a->report);
   cmd->callback([a] { run(*a); });
 }

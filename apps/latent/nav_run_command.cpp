@@ -45,8 +45,9 @@ void run(const NavRunArgs& a) {
                                                     : three_numbers("--lever-arm", a.lever_arm,
                                                                     "x,y,z [m] in the body frame");
   if (!a.filter_model.empty() && !(a.gyro_model.empty() && a.accel_model.empty()))
-    throw UsageError("--filter-model gives both sensors' filter models: not with "
-                     "--gyro-model/--accel-model");
+    throw UsageError(
+        "--filter-model gives both sensors' filter models: not with "
+        "--gyro-model/--accel-model");
   if (validate_only()) return;
   std::vector<std::string> inputs = {a.trajectory, a.imu};
   if (!a.filter_model.empty())

@@ -31,12 +31,14 @@ ResultKind result_kind(const nlohmann::json& result) {
   const std::string command = root.text_or("command", "fit");
   if (command == "select") return ResultKind::select;
   if (command == "imu") return ResultKind::imu;
+  if (command == "nav mc") return ResultKind::nav_mc;
   if (command == "fit") {
     (void)root.array("columns");
     return ResultKind::fit;
   }
   root.fail("command",
-            "is '" + command + "', expected 'fit', 'select' or 'imu' (the result to report on)");
+            "is '" + command +
+                "', expected 'fit', 'select', 'imu' or 'nav mc' (the result to report on)");
 }
 
 Page fit_page(const nlohmann::json& result) {

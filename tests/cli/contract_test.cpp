@@ -766,6 +766,8 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
   write_text(*data_ / "mdir_rate" / "summary.json", "{\"command\": \"imu\"}\n");
   const std::vector<Case> mc_cases = {
       {"13", mc + "--compare {mdir} -o {new.json}", 1, "one filter model; compare at least two"},
+      {"13", mc + "--report {new.json}", 1, "new.json: expected a file name ending in .html"},
+      {"13", mc + "--report {traj.csv}", 1, "expected a file name ending in .html"},
       {"13", mc + "--compare {mdir},{mdir} -o {new.json}", 1, "two filter models named 'mdir'"},
       {"13", mc + "--compare {mdir},{mdir_empty} -o {new.json}", 2,
        "holds neither gyro_models.txt nor accel_models.txt"},

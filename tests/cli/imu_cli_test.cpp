@@ -153,8 +153,7 @@ TEST_F(ImuCli, CalibratesSixAxesIntoADirectoryWithKalibrAndModelFiles) {
     EXPECT_EQ(cj["filters"][0]["gyro_models"][0], m.to_string());
   }
   // nav run takes the directory too (pure inertial over the emulated, noise-free IMU).
-  ASSERT_EQ(run_cli("nav emulate --trajectory " + q("traj.csv") + " -o " + q("imu.csv"),
-                    dir.path())
+  ASSERT_EQ(run_cli("nav emulate --trajectory " + q("traj.csv") + " -o " + q("imu.csv"), dir.path())
                 .exit_code,
             0);
   const auto nr = run_cli("nav run --trajectory " + q("traj.csv") + " --imu " + q("imu.csv") +

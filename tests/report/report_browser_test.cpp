@@ -174,6 +174,24 @@ TEST_F(ReportInBrowser, SelectAndImuPagesRenderEveryChartOffline) {
   expect_rendered("imu.html", 24);
 }
 
+// latent nav mc --report: the NEES chart and one drift chart per compared filter model.
+TEST_F(ReportInBrowser, NavMonteCarloPageRendersEveryChartOffline) {
+  {
+    std::ofstream t(dir_ / "traj.csv");
+    t << "t_s,x_N_m,x_E_m,x_D_m,roll_rad,pitch_rad,yaw_rad\n";
+    for (int i = 0; i <= 600; ++i) t << i / 100.0 << "," << i / 100.0 << ",0,0,0,0,0\n";
+  }
+  for (const char* d : {"bias", "wn"}) fs::create_directory(dir_ / d);
+  std::ofstream(dir_ / "bias" / "gyro_models.txt") << "RC(sigma2=1e-8)+WN(sigma2=1e-8)\n";
+  std::ofstream(dir_ / "wn" / "gyro_models.txt") << "WN(sigma2=1e-8)\n";
+  make(
+      "nav mc --trajectory traj.csv --runs 4 --outage 2-4 --truth-gyro 'RC(1e-8)+WN(1e-8)' "
+      "--compare bias,wn -o mc.json --report mc.html");
+  expect_rendered("mc.html", 3);
+  make("report mc.json -o mc2.html");
+  EXPECT_EQ(read_all(dir_ / "mc.html"), read_all(dir_ / "mc2.html"));
+}
+
 // The checks can fail: a page that makes a network request (blocked by the CSP) and one whose
 // chart cannot be drawn are both caught. (The request is made by a script: an <img> in the markup
 // is found by Chromium's preload scanner and blocked before the page script can listen.)

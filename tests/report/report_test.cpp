@@ -85,13 +85,75 @@ TEST(Report, KindsOfResult) {
   EXPECT_THROW(result_kind(json::array()), InvalidArgument);
   EXPECT_NE(error_of(json::array({1, 2})).find("report: /: expected a JSON object"),
             std::string::npos);
-  EXPECT_NE(error_of({{"command", "wv"}}).find("/command: is 'wv', expected 'fit', 'select' or"),
+  EXPECT_NE(error_of({{"command", "wv"}})
+                .find("/command: is 'wv', expected 'fit', 'select', 'imu' or 'nav mc'"),
             std::string::npos);
   EXPECT_NE(error_of({{"file", "x"}}).find("/columns: missing"), std::string::npos);
 }
 
+// A nav mc result with two filters, three epochs and one outage (the shape `latent nav mc -o`
+// writes, tested end to end in report_browser_test.cpp).
+json nav_mc_result() {
+  auto filter = [](const std::string& name, double scale) {
+    return json{{"name", name},
+                {"states", 9},
+                {"fraction_of_epochs_in_band", 0.5},
+                {"fraction_of_outage_epochs_in_band", 0.25},
+                {"outages", json::array({{{"start_s", 1.0},
+                                          {"end_s", 2.0},
+                                          {"rms_horizontal_m", 3.0 * scale},
+                                          {"mean_sigma_horizontal_m", 2.5}}})},
+                {"epochs",
+                 {{"anees", {9.0, 8.5 * scale, 9.5}},
+                  {"rms_N", {0.1, 3.0 * scale, 0.2}},
+                  {"rms_E", {0.1, 4.0 * scale, 0.2}},
+                  {"sigma_N", {0.1, 3.0, 0.2}},
+                  {"sigma_E", {0.1, 4.0, 0.2}}}}};
+  };
+  return {{"command", "nav mc"},
+          {"trajectory", "t.csv"},
+          {"runs", 10},
+          {"anees_band", {7.2, 10.9}},
+          {"outage_intervals", json::array({json::array({1.0, 2.0})})},
+          {"epochs", {{"t_s", {0.0, 1.5, 3.0}}, {"in_outage", {false, true, false}}}},
+          {"filters", json::array({filter("gmwm", 1.0), filter("wn", 2.0)})}};
+}
+
+TEST(Report, NavMonteCarloPageShowsNeesBandAndEachFiltersEnvelope) {
+  const json r = nav_mc_result();
+  EXPECT_EQ(result_kind(r), ResultKind::nav_mc);
+  const Page p = nav_mc_page(r);
+  ASSERT_EQ(p.sections.size(), 2u);
+  EXPECT_EQ(p.chart_count(), 3);  // NEES + one drift chart per filter
+  // The summary table: a row per filter, the drift against σ of each outage.
+  const std::string& table = p.sections[0].blocks[0].html;
+  EXPECT_EQ(count(table, "<tr>"), 3u);
+  EXPECT_NE(table.find("drift 1–2 s RMS / filter σ [m]"), std::string::npos) << table;
+  EXPECT_NE(table.find("6 / 2.5"), std::string::npos) << table;
+  // NEES chart: the outage rectangle, the band [7.2, 10.9], the filters' ANEES.
+  const json& nees = p.sections[0].blocks[1].spec;
+  ASSERT_EQ(nees["layer"].size(), 3u);
+  EXPECT_EQ(nees["layer"][0]["data"]["values"][0]["start"], 1.0);
+  EXPECT_EQ(nees["layer"][1]["data"]["values"][0]["lo"], 7.2);
+  EXPECT_EQ(nees["layer"][1]["data"]["values"][0]["hi"], 10.9);
+  EXPECT_EQ(nees["layer"][2]["data"]["values"].size(), 6u);
+  EXPECT_EQ(nees["layer"][2]["data"]["values"][4]["anees"], 17.0);  // wn at 1.5 s
+  // Drift chart of "wn": RMS √(6² + 8²) = 10 at 1.5 s, σ √(3² + 4²) = 5 and the 3σ envelope 15.
+  const json& wn = p.sections[1].blocks[1].spec;
+  EXPECT_EQ(wn["layer"][1]["data"]["values"][1]["s3"], 15.0);
+  EXPECT_EQ(wn["layer"][2]["data"]["values"][2]["value"], 10.0);
+  EXPECT_EQ(wn["layer"][2]["data"]["values"][3]["value"], 5.0);
+  // Bad shapes name their pointer.
+  json bad = r;
+  bad["filters"][1]["epochs"]["anees"] = {1.0};
+  EXPECT_NE(error_of(bad).find("/filters/1/epochs/anees"), std::string::npos) << error_of(bad);
+  bad = r;
+  bad["filters"] = json::array();
+  EXPECT_NE(error_of(bad).find("/filters: is empty"), std::string::npos);
+}
+
 TEST(Report, OneSelfContainedFileThatLoadsNothing) {
-  for (const json& r : {fit_result(), select_result(), imu_fixture()}) {
+  for (const json& r : {fit_result(), select_result(), imu_fixture(), nav_mc_result()}) {
     const std::string html = render_html(r);
     SCOPED_TRACE(r.value("command", "fit"));
     EXPECT_TRUE(html.starts_with("<!DOCTYPE html>"));
