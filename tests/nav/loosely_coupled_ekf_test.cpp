@@ -402,7 +402,8 @@ TEST(NavMonteCarlo, CompareRunsEveryFilterOnTheSameRealisations) {
 
 TEST(NavLooselyCoupledEkf, ComponentsFasterThanOneSampleRunAsWhiteNoiseOfTheirLongRunVariance) {
   auto m = process::Model::parse(
-      "WN(sigma2=1e-6)+GM(beta=183,sigma2_gm=3.7e-5)+GM(beta=0.05,sigma2_gm=1e-8)+RW(gamma2=1e-12)");
+      "WN(sigma2=1e-6)+GM(beta=183,sigma2_gm=3.7e-5)+GM(beta=0.05,sigma2_gm=1e-8)+RW(gamma2=1e-"
+      "12)");
   m.set_rate_hz(100);
   std::vector<std::string> folded;
   const process::Model r = filter_channel_model(m, &folded);
