@@ -333,6 +333,25 @@ void write_output(const std::string& path, const std::string& content) {
   io::write_atomically(path, content);  // "-" is standard output (io::AtomicFile)
 }
 
+void write_directory(const std::string& out_dir,
+                     const std::vector<std::pair<std::string, std::string>>& files) {
+  if (out_dir.empty()) return;
+  const std::filesystem::path dir(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError("-o " + out_dir + ": cannot create the directory: " + ec.message());
+  std::vector<std::filesystem::path> written;
+  try {
+    for (const auto& [name, content] : files) {
+      write_output((dir / name).string(), content);
+      written.push_back(dir / name);
+    }
+  } catch (...) {
+    for (const auto& p : written) std::filesystem::remove(p, ec);
+    throw;
+  }
+}
+
 void emit(const OutputArgs& o, const nlohmann::json& json, const std::function<std::string()>& csv,
           const std::function<void()>& table, bool write_files) {
   check_output_args(o);

@@ -113,6 +113,10 @@ void add_confidence_option(CLI::App& cmd, double& confidence);
 void add_efficiency_option(CLI::App& cmd, double& efficiency);
 // Writes `content` to `path` atomically, or to stdout for "-".
 void write_output(const std::string& path, const std::string& content);
+// Creates `dir` if needed and writes each (name, content) into it atomically; if one fails, the
+// files this call already wrote are removed and the error propagates. Nothing for an empty dir.
+void write_directory(const std::string& dir,
+                     const std::vector<std::pair<std::string, std::string>>& files);
 
 // --report FILE on the verbs whose result has a report (fit, select): the flag, its check (exit 1
 // unless FILE ends in .html), and the page built from the verb's JSON

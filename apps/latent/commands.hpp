@@ -17,3 +17,4 @@ void register_report_command(CLI::App& app);
 void register_nav_emulate_command(CLI::App& nav);
 void register_nav_run_command(CLI::App& nav);
 void register_nav_mc_command(CLI::App& nav);
+void register_nav_tune_command(CLI::App& nav);

@@ -179,21 +179,7 @@ ImuResult make_result(const ImuArgs& a, const std::string& path,
 }
 
 void write_files(const std::string& out_dir, const ImuResult& r) {
-  if (out_dir.empty()) return;
-  const fs::path dir(out_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw IoError("-o " + out_dir + ": cannot create the directory: " + ec.message());
-  std::vector<fs::path> written;
-  try {
-    for (const auto& [name, content] : r.files) {
-      write_output((dir / name).string(), content);
-      written.push_back(dir / name);
-    }
-  } catch (...) {
-    for (const auto& p : written) fs::remove(p, ec);
-    throw;
-  }
+  write_directory(out_dir, r.files);
 }
 
 void print_result(const ImuArgs& a, const ImuResult& r) {

@@ -10,4 +10,5 @@ void register_nav_command(CLI::App& app) {
   register_nav_emulate_command(*nav);
   register_nav_run_command(*nav);
   register_nav_mc_command(*nav);
+  register_nav_tune_command(*nav);
 }

@@ -161,8 +161,9 @@ InsRunResult run_ins(const NavState& initial, const ImuSamples& imu,
         return r;
       }
       ++r.gnss_used;
+      r.loglik += info.loglik;
     }
-    record();
+    if (options.keep_epochs || i + 1 == imu.time_s.size()) record();
     t_prev = imu.time_s[i];
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

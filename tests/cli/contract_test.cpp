@@ -798,6 +798,31 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
       {"13", mc + "--noise-recording {w.csv} -o {new.json}", 2, "gyro_x"},
   };
   for (const auto& c : mc_cases) check(c);
+  const std::string tune = "nav tune --trajectory {traj.csv} --imu {traj_imu.csv} ";
+  const std::vector<Case> tune_cases = {
+      {"13", tune + "--gnss {gnss_ok.csv} -o {newdir}", 1, "give the start: --start DIR"},
+      {"13", tune + "--gnss {gnss_ok.csv} --start {mdir} --gyro-start 'WN(1e-8)' -o {newdir}", 1,
+       "not with --gyro-start/--accel-start"},
+      {"13", tune + "--gnss {gnss_ok.csv} --start {mdir} -o {newdir}", 2,
+       "summary.json': No such file or directory"},
+      {"13", tune + "--gnss {gnss_ok.csv} --start {mdir_rate} -o {newdir}", 2,
+       "no axis has the N and B read-offs"},
+      {"13", tune + "--gnss {gnss_late.csv} --gyro-start 'WN(1e-8)' -o {newdir}", 2,
+       "GNSS: no fix inside the run"},
+      {"13", tune + "--gnss {gnss_ok.csv} --gyro-start @{m2.txt} -o {newdir}", 2,
+       "the wrong number of axes"},
+      {"13", tune + "--gnss {gnss_ok.csv} --gyro-start 'WN' -o {newdir}", 2,
+       "every parameter needs a value"},
+      {"13", tune + "--gnss {gnss_ok.csv} --gyro-start 'WN(1e-8)' -o -", 1,
+       "expected a directory for the tuned model files"},
+      {"13", tune + "--gnss {gnss_ok.csv} --gyro-start 'WN(1e-8)' -o {w.csv}", 2,
+       "exists and is not a directory"},
+      {"13", tune + "--gnss {gnss_ok.csv} --gyro-start 'WN(1e-8)' --max-iterations 0 -o {newdir}",
+       1, "expected an integer in [1, 10000]"},
+      {"13", "nav tune --trajectory {traj.csv} --imu {traj_imu.csv} -o {newdir}", 1,
+       "--gnss is required"},
+  };
+  for (const auto& c : tune_cases) check(c);
   const auto ok = run_cli("nav run --trajectory " + path("traj.csv") + " --imu " +
                               path("traj_imu.csv") + " --gnss " + path("gnss_ok.csv") + " -o -",
                           scratch_->path());

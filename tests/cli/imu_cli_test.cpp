@@ -161,6 +161,32 @@ TEST_F(ImuCli, CalibratesSixAxesIntoADirectoryWithKalibrAndModelFiles) {
                           dir.path());
   EXPECT_EQ(nr.exit_code, 0) << nr.err;
   EXPECT_TRUE(fs::is_regular_file(dir / "est.csv"));
+  // nav tune from the directory's read-offs (WN+GM per sensor) on the 5 s run with GNSS at 1 Hz
+  // writes a model directory that nav mc compares with the GMWM's.
+  {
+    std::ofstream g(dir / "gnss.csv");
+    g << "t_s,x_N_m,x_E_m,x_D_m\n";
+    for (int s = 1; s <= 5; ++s) g << s << "," << s << ",0,0\n";
+  }
+  const auto tn =
+      run_cli("nav tune --trajectory " + q("traj.csv") + " --imu " + q("imu.csv") + " --gnss " +
+                  q("gnss.csv") + " --start " + q("calib") + " -o " + q("tuned") + " --json",
+              dir.path());
+  ASSERT_EQ(tn.exit_code, 0) << tn.err;
+  const auto tj = nlohmann::json::parse(tn.out);
+  EXPECT_EQ(tj["command"], "nav tune");
+  EXPECT_EQ(tj["gnss_used"], 5);
+  EXPECT_GE(tj["loglik"].get<double>(), tj["loglik_start"].get<double>());
+  EXPECT_EQ(tj["start"]["gyro"].get<std::string>().rfind("WN(", 0), 0u) << tj["start"];
+  EXPECT_NE(tj["start"]["gyro"].get<std::string>().find("+GM("), std::string::npos);
+  const std::string tuned = read_file(dir / "tuned" / "gyro_models.txt");
+  EXPECT_NE(tuned.find("gyro_z: " + tj["tuned"]["gyro"].get<std::string>()), std::string::npos)
+      << tuned;
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "tuned" / "summary.json")), tj);
+  const auto tc = run_cli("nav mc --trajectory " + q("traj.csv") + " --runs 2 --truth-model " +
+                              q("calib") + " --compare gmwm=" + q("calib") + ",kf=" + q("tuned"),
+                          dir.path());
+  EXPECT_EQ(tc.exit_code, 0) << tc.err;
   const std::string gm = read_file(calib / "gyro_models.txt");
   EXPECT_EQ(std::count(gm.begin(), gm.end(), '\n'), 4) << gm;  // header + x, y, z
   // summary.csv: one row per datasheet row.

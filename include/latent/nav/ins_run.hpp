@@ -39,6 +39,7 @@ std::vector<GnssFix> read_gnss(const std::filesystem::path& path,
 struct InsRunOptions {
   LooselyCoupledOptions filter;
   double gnss_sigma_m = 0.02;  // 1σ of each NED component of a fix [m]
+  bool keep_epochs = true;     // false: only the initial and the last epoch (nav::tune)
 };
 
 struct InsEpoch {
@@ -51,6 +52,7 @@ struct InsRunResult {
   std::string message;
   std::vector<InsEpoch> epochs;  // the initial epoch, then one per IMU sample
   std::size_t gnss_used = 0;     // fixes applied
+  double loglik = 0.0;           // Σ over the fixes of the innovations' Gaussian log-likelihood
   double seconds = 0.0;          // wall time of the run
 };
 
