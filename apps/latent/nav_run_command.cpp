@@ -26,7 +26,7 @@ constexpr double deg = std::numbers::pi / 180.0;
 struct NavRunArgs {
   std::string trajectory, imu, gnss, origin, gyro_model, accel_model, lever_arm, output, errors;
   std::string filter_model;
-  double gnss_sigma_m = 0.02;
+  double gnss_sigma_m = 0.02, gnss_velocity_sigma_m_s = 0.05;
   double model_rate_hz = 0.0;
 };
 
@@ -77,6 +77,7 @@ void run(const NavRunArgs& a) {
   }
   o.filter.lever_arm_b = lever;
   o.gnss_sigma_m = a.gnss_sigma_m;
+  o.gnss_velocity_sigma_m_s = a.gnss_velocity_sigma_m_s;
   const std::vector<nav::GnssFix> gnss =
       a.gnss.empty() ? std::vector<nav::GnssFix>{}
                      : nav::read_gnss(a.gnss, tr.ned ? std::optional(tr.origin) : read.origin);
@@ -171,9 +172,9 @@ void run(const NavRunArgs& a) {
   if (!a.errors.empty()) io::write_csv(a.errors, err);
   fmt::print(
       stderr,
-      "latent: nav run: {} IMU samples, {} GNSS fixes, {} sensor-error states, in {} s ({} "
-      "epochs/s); horizontal error vs the reference: RMS {} m, max {} m → {}\n",
-      imu.time_s.size(), r.gnss_used,
+      "latent: nav run: {} IMU samples, {} GNSS fixes ({} with velocity), {} sensor-error states, "
+      "in {} s ({} epochs/s); horizontal error vs the reference: RMS {} m, max {} m → {}\n",
+      imu.time_s.size(), r.gnss_used, r.velocity_used,
       nav::LooselyCoupledEkf(start, o.filter).state_dim() - nav::LooselyCoupledEkf::nav_states,
       num(r.seconds, 3), num(static_cast<double>(imu.time_s.size()) / r.seconds, 3), num(rms_h, 4),
       num(max_h, 4), a.output);
@@ -199,12 +200,19 @@ void register_nav_run_command(CLI::App& nav) {
                   "row i is the mean over (t_{i-1}, t_i]")
       ->required()
       ->check(file_name());
-  cmd->add_option("--gnss", a->gnss,
-                  "GNSS antenna positions: t_s, x_N_m, x_E_m, x_D_m (NED about the trajectory's "
-                  "origin) or t_s, lat_rad, lon_rad, alt_m; none = pure inertial navigation")
+  cmd->add_option(
+         "--gnss", a->gnss,
+         "GNSS antenna positions: t_s, x_N_m, x_E_m, x_D_m (NED about the trajectory's "
+         "origin) or t_s, lat_rad, lon_rad, alt_m, optionally with v_N_m_s, v_E_m_s, v_D_m_s; "
+         "none = pure inertial navigation")
       ->check(file_name());
   cmd->add_option("--gnss-sigma", a->gnss_sigma_m, "1σ of each NED component of a fix [m]")
       ->check(positive_finite("m"))
+      ->capture_default_str();
+  cmd->add_option("--gnss-velocity-sigma", a->gnss_velocity_sigma_m_s,
+                  "1σ of each NED component of a fix's velocity (v_N_m_s, v_E_m_s, v_D_m_s "
+                  "columns of --gnss) [m/s]")
+      ->check(positive_finite("m/s"))
       ->capture_default_str();
   cmd->add_option("--gyro-model", a->gyro_model,
                   "Gyro error model [rad/s], text or @FILE (fit --model-out): 1 model for the "

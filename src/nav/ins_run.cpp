@@ -97,11 +97,21 @@ std::vector<GnssFix> read_gnss(const std::filesystem::path& path,
                         ? std::numbers::pi / 180
                         : 1.0;
   const Geodetic o = origin.value_or(course_origin);
+  const long v1 = find(t, {"v_N_m_s"}), v2 = find(t, {"v_E_m_s"}), v3 = find(t, {"v_D_m_s"});
+  const int v_count = (v1 >= 0) + (v2 >= 0) + (v3 >= 0);
+  if (v_count != 0 && v_count != 3)
+    throw InvalidArgument(fmt::format(
+        "{}: {} of the velocity columns v_N_m_s, v_E_m_s, v_D_m_s; expected all three or none",
+        path.string(), v_count));
   std::vector<GnssFix> fixes(t.rows());
   for (std::size_t i = 0; i < fixes.size(); ++i) {
     fixes[i].time_s = col(it)[i];
     fixes[i].antenna = ned ? ned_to_geodetic(Eigen::Vector3d(col(n1)[i], col(n2)[i], col(n3)[i]), o)
                            : Geodetic{col(e1)[i] * s1, col(e2)[i] * s2, col(e3)[i]};
+    if (v_count == 3) {
+      const Eigen::Vector3d v(col(v1)[i], col(v2)[i], col(v3)[i]);
+      if (v.allFinite()) fixes[i].velocity_n = v;
+    }
   }
   std::vector<double> times;
   for (const auto& f : fixes) times.push_back(f.time_s);
@@ -126,6 +136,9 @@ InsRunResult run_ins(const NavState& initial, const ImuSamples& imu,
   if (!(std::isfinite(options.gnss_sigma_m) && options.gnss_sigma_m > 0))
     throw InvalidArgument(
         fmt::format("GNSS σ is {} m, expected a finite value > 0", options.gnss_sigma_m));
+  if (!(std::isfinite(options.gnss_velocity_sigma_m_s) && options.gnss_velocity_sigma_m_s > 0))
+    throw InvalidArgument(fmt::format("GNSS velocity σ is {} m/s, expected a finite value > 0",
+                                      options.gnss_velocity_sigma_m_s));
   const auto t0 = std::chrono::steady_clock::now();
   LooselyCoupledEkf ekf(initial, options.filter);
   const Eigen::Matrix3d R =
@@ -162,6 +175,20 @@ InsRunResult run_ins(const NavState& initial, const ImuSamples& imu,
       }
       ++r.gnss_used;
       r.loglik += info.loglik;
+      if (f.velocity_n) {
+        const double sv = options.gnss_velocity_sigma_m_s;
+        const auto vi = ekf.update_velocity(*f.velocity_n, Eigen::Matrix3d::Identity() * sv * sv);
+        if (vi.status != Status::ok) {
+          r.status = vi.status;
+          r.message = fmt::format(
+              "GNSS velocity update at {} s: innovation covariance not positive definite",
+              f.time_s);
+          r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          return r;
+        }
+        ++r.velocity_used;
+        r.loglik += vi.loglik;
+      }
     }
     if (options.keep_epochs || i + 1 == imu.time_s.size()) record();
     t_prev = imu.time_s[i];

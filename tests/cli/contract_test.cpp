@@ -726,6 +726,7 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
   ASSERT_EQ(emu.exit_code, 0) << emu.err;
   write_text(*data_ / "gnss_late.csv", "t_s,x_N_m,x_E_m,x_D_m\n5,0,0,0\n6,0,0,0\n");
   write_text(*data_ / "gnss_ok.csv", "t_s,x_N_m,x_E_m,x_D_m\n0.01,0.1,0,0\n");
+  write_text(*data_ / "gnss_v2.csv", "t_s,x_N_m,x_E_m,x_D_m,v_N_m_s,v_E_m_s\n0.01,0.1,0,0,1,0\n");
   write_text(*data_ / "imu_back.csv",
              "time_s,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z\n0.02,0,0,0,0,0,-9.8\n"
              "0.01,0,0,0,0,0,-9.8\n");
@@ -753,6 +754,9 @@ TEST_F(CliContract, NavBadInputsGiveTheirExitCodeMessageAndNoFile) {
       {"13", run + "--filter-model {adir} --gyro-model 'WN(sigma2=1)' -o {new.csv}", 1,
        "not with --gyro-model/--accel-model"},
       {"13", run + "--filter-model x -o {new.csv}", 2, "--filter-model 'x': No such file"},
+      {"13", run + "--gnss {gnss_v2.csv} -o {new.csv}", 2, "2 of the velocity columns"},
+      {"13", run + "--gnss {gnss_ok.csv} --gnss-velocity-sigma 0 -o {new.csv}", 1,
+       "expected a finite number > 0 [m/s]"},
   };
   for (const auto& c : run_cases) check(c);
   const std::string mc = "nav mc --trajectory {traj.csv} --runs 2 ";

@@ -1,6 +1,7 @@
 // The closed-loop error-state EKF on a synthetic turn: initial errors and sensor biases are
 // recovered within the filter's own σ.
 #include <cmath>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -263,7 +264,7 @@ TEST(NavInsRun, FollowsTheTruthWithGnssBetweenImuEpochsAndRefusesFixesOutsideThe
   // with the estimated velocity (20 m/s · 3 ms = 6 cm if it did not).
   const TrajectoryInterpolant truth(testing::turn_trajectory(30, 100, origin));
   std::vector<GnssFix> gnss;
-  for (int k = 1; k < 30; ++k) gnss.push_back({k + 0.003, truth.position(k + 0.003)});
+  for (int k = 1; k < 30; ++k) gnss.push_back({k + 0.003, truth.position(k + 0.003), std::nullopt});
   NavState start = emu.reference[0];
   start.v_n += Eigen::Vector3d(0.2, 0, 0);  // an initial error the fixes must remove
   InsRunOptions o;
@@ -281,10 +282,74 @@ TEST(NavInsRun, FollowsTheTruthWithGnssBetweenImuEpochsAndRefusesFixesOutsideThe
   const Eigen::Vector3d dr = geodetic_to_ned(end.position, emu.reference.back().position);
   for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(dr[k]), 3 * r.epochs.back().sigma[k]) << k;
   EXPECT_LT(dr.norm(), 0.02);
-  EXPECT_THROW(run_ins(start, imu, {{100.0, origin}}, o), InvalidArgument);
+  EXPECT_THROW(run_ins(start, imu, {{100.0, origin, std::nullopt}}, o), InvalidArgument);
   ImuSamples late = imu;
   late.time_s[0] = start.time_s;
   EXPECT_THROW(run_ins(start, late, gnss, o), InvalidArgument);
+}
+
+// GNSS velocities in the fixes: a second update per fix, which removes an initial velocity error
+// at the first fix (σ_v 1 m/s before it: one position fix alone leaves most of it, the velocity
+// fix brings it to its 2 cm/s), with the velocity read from the file's v_N_m_s, v_E_m_s, v_D_m_s
+// columns.
+TEST(NavInsRun, GnssVelocitiesFromTheFileUpdateTheVelocity) {
+  const Trajectory tr = testing::turn_trajectory(5, 100, origin);
+  const EmulateResult emu = emulate(tr);
+  ImuSamples imu;
+  imu.time_s.assign(emu.time_s.begin() + 1, emu.time_s.end());
+  imu.gyro_rad_s.assign(emu.gyro_rad_s.begin() + 1, emu.gyro_rad_s.end());
+  imu.accel_m_s2.assign(emu.accel_m_s2.begin() + 1, emu.accel_m_s2.end());
+  const TrajectoryInterpolant truth(tr);
+  const std::string path = ::testing::TempDir() + "/gnss_velocity.csv";
+  {
+    std::ofstream f(path);
+    f.precision(17);
+    f << "t_s,lat_rad,lon_rad,alt_m,v_N_m_s,v_E_m_s,v_D_m_s\n";
+    for (int k = 1; k <= 3; ++k) {
+      const Geodetic p = truth.position(k);
+      const Eigen::Vector3d v = truth.velocity_n(k);
+      f << k << "," << p.lat_rad << "," << p.lon_rad << "," << p.h_m << "," << v.x() << "," << v.y()
+        << "," << v.z() << "\n";
+    }
+  }
+  const std::vector<GnssFix> with_v = read_gnss(path);
+  ASSERT_EQ(with_v.size(), 3u);
+  ASSERT_TRUE(with_v[0].velocity_n.has_value());
+  EXPECT_NEAR((*with_v[1].velocity_n - truth.velocity_n(2)).norm(), 0.0, 1e-12);
+  std::vector<GnssFix> without_v = with_v;
+  for (auto& f : without_v) f.velocity_n.reset();
+  NavState start = emu.reference[0];
+  start.v_n += Eigen::Vector3d(0.5, -0.3, 0.1);
+  InsRunOptions o;
+  o.filter.velocity_sigma_m_s = Eigen::Vector3d::Constant(1.0);
+  o.filter.position_sigma_m = Eigen::Vector3d::Constant(0.1);
+  o.filter.gyro_models = models("WN(sigma2=1e-8)", 100);
+  o.filter.accel_models = models("WN(sigma2=1e-6)", 100);
+  o.gnss_velocity_sigma_m_s = 0.02;
+  const InsRunResult a = run_ins(start, imu, with_v, o), b = run_ins(start, imu, without_v, o);
+  ASSERT_EQ(a.status, Status::ok) << a.message;
+  EXPECT_EQ(a.velocity_used, 3u);
+  EXPECT_EQ(b.velocity_used, 0u);
+  const std::size_t at1 = 100;  // the epoch of the first fix
+  for (int k = 3; k < 6; ++k) {
+    EXPECT_LT(a.epochs[at1].sigma[k], 0.5 * b.epochs[at1].sigma[k]) << k;
+    EXPECT_LT(a.epochs[at1].sigma[k], 0.021) << k;  // at most the fix's 2 cm/s
+  }
+  const std::size_t at3 = 300;  // and after the third, the error within 3σ
+  const Eigen::Vector3d dv = a.epochs[at3].state.v_n - emu.reference[at3].v_n;
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(dv[k]), 3 * a.epochs[at3].sigma[3 + k]) << k;
+  // Two of the three velocity columns: refused, naming them.
+  {
+    std::ofstream f(path);
+    f << "t_s,x_N_m,x_E_m,x_D_m,v_N_m_s,v_E_m_s\n1,0,0,0,1,0\n";
+  }
+  try {
+    read_gnss(path);
+    ADD_FAILURE() << "two velocity columns accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("2 of the velocity columns"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(NavMonteCarlo, SameNumbersForAnyThreadCountAndBadOptionsRefused) {

@@ -54,7 +54,8 @@ Training training(const process::Model& gyro, const process::Model& accel, std::
   for (std::size_t i = 100; i < n; i += 100) {
     Eigen::Vector3d noise;
     for (int k = 0; k < 3; ++k) noise[k] = 0.02 * rng.normal();
-    t.gnss.push_back({emu.time_s[i], ned_to_geodetic(noise, emu.reference[i].position)});
+    t.gnss.push_back(
+        {emu.time_s[i], ned_to_geodetic(noise, emu.reference[i].position), std::nullopt});
   }
   return t;
 }

@@ -30,16 +30,20 @@ ImuSamples read_imu(const std::filesystem::path& path);
 struct GnssFix {
   double time_s = 0.0;
   Geodetic antenna;
+  // Antenna velocity over the Earth, NED [m/s], when the receiver gives it (a second update).
+  std::optional<Eigen::Vector3d> velocity_n;
 };
 // Reads t_s plus x_N_m, x_E_m, x_D_m (NED about `origin`, default course_origin) or lat_rad,
-// lon_rad, alt_m (lat_deg/lon_deg accepted). Same errors as read_imu.
+// lon_rad, alt_m (lat_deg/lon_deg accepted), and, when all three are there, v_N_m_s, v_E_m_s,
+// v_D_m_s. Same errors as read_imu.
 std::vector<GnssFix> read_gnss(const std::filesystem::path& path,
                                const std::optional<Geodetic>& origin = std::nullopt);
 
 struct InsRunOptions {
   LooselyCoupledOptions filter;
-  double gnss_sigma_m = 0.02;  // 1σ of each NED component of a fix [m]
-  bool keep_epochs = true;     // false: only the initial and the last epoch (nav::tune)
+  double gnss_sigma_m = 0.02;             // 1σ of each NED component of a fix [m]
+  double gnss_velocity_sigma_m_s = 0.05;  // 1σ of each NED component of a fix's velocity [m/s]
+  bool keep_epochs = true;                // false: only the initial and the last epoch (nav::tune)
 };
 
 struct InsEpoch {
@@ -50,10 +54,11 @@ struct InsEpoch {
 struct InsRunResult {
   Status status = Status::ok;  // not_positive_definite if an update's S was not
   std::string message;
-  std::vector<InsEpoch> epochs;  // the initial epoch, then one per IMU sample
-  std::size_t gnss_used = 0;     // fixes applied
-  double loglik = 0.0;           // Σ over the fixes of the innovations' Gaussian log-likelihood
-  double seconds = 0.0;          // wall time of the run
+  std::vector<InsEpoch> epochs;   // the initial epoch, then one per IMU sample
+  std::size_t gnss_used = 0;      // fixes applied
+  std::size_t velocity_used = 0;  // of which with a velocity update
+  double loglik = 0.0;            // Σ over the fixes of the innovations' Gaussian log-likelihood
+  double seconds = 0.0;           // wall time of the run
 };
 
 // Mechanisation and filter from `initial` over the IMU samples; each fix is applied at the IMU
