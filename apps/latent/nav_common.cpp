@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include <fmt/core.h>
@@ -11,6 +12,7 @@
 #include "cli_common.hpp"
 #include "exit_codes.hpp"
 #include "latent/core/error.hpp"
+#include "latent/nav/attitude.hpp"
 #include "model_arg.hpp"
 
 namespace latent::cli {
@@ -53,6 +55,60 @@ std::vector<process::Model> axis_models(const std::string& flag, const std::stri
     m.push_back(std::move(model));
   }
   return m;
+}
+
+// "lat,lon,h" → geodetic; UsageError (exit 1) naming the flag when it is not three finite
+// numbers with |lat| < 90 and |lon| ≤ 360.
+nav::Geodetic parse_origin(const std::string& text) {
+  const auto parts = split_list(text);
+  const auto bad = [&](const std::string& why) {
+    return UsageError("--origin '" + text + "': " + why +
+                      "; expected lat,lon,h in degrees, degrees, metres, e.g. "
+                      "46.56906655,6.54108161,517.891");
+  };
+  if (parts.size() != 3) throw bad(fmt::format("{} value(s)", parts.size()));
+  double v[3];
+  for (int i = 0; i < 3; ++i) {
+    std::size_t used = 0;
+    try {
+      v[i] = std::stod(parts[static_cast<std::size_t>(i)], &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != parts[static_cast<std::size_t>(i)].size() || !std::isfinite(v[i]))
+      throw bad("'" + parts[static_cast<std::size_t>(i)] + "' is not a finite number");
+  }
+  if (!(std::abs(v[0]) < 90.0))
+    throw bad(fmt::format("latitude {}° is not inside (−90°, 90°)", v[0]));
+  if (!(std::abs(v[1]) <= 360.0))
+    throw bad(fmt::format("longitude {}° is not inside [−360°, 360°]", v[1]));
+  constexpr double deg = std::numbers::pi / 180.0;
+  return {v[0] * deg, v[1] * deg, v[2]};
+}
+
+nav::TrajectoryReadOptions trajectory_read_options(const std::string& origin) {
+  nav::TrajectoryReadOptions read;
+  if (!origin.empty()) read.origin = parse_origin(origin);
+  return read;
+}
+
+nav::NavState initial_state(const nav::Trajectory& tr) {
+  const nav::TrajectoryInterpolant interp(tr);
+  nav::NavState start;
+  start.time_s = tr.time_s.front();
+  start.position = tr.position.front();
+  start.v_n = interp.velocity_n(start.time_s);
+  start.q_nb = nav::q_nb_from_euler(tr.attitude.front());
+  return start;
+}
+
+void set_initial_sigma(nav::LooselyCoupledOptions& filter, const std::string& text) {
+  const Eigen::Vector3d sig =
+      three_numbers("--initial-sigma", text, "position,velocity,attitude [m,m/s,deg]");
+  if ((sig.array() < 0).any()) throw UsageError("--initial-sigma: expected values ≥ 0");
+  filter.position_sigma_m = Eigen::Vector3d::Constant(sig[0]);
+  filter.velocity_sigma_m_s = Eigen::Vector3d::Constant(sig[1]);
+  filter.attitude_sigma_rad = Eigen::Vector3d::Constant(sig[2] * std::numbers::pi / 180.0);
 }
 
 namespace {

@@ -12,6 +12,7 @@
 #include "exit_codes.hpp"
 #include "latent/io/csv.hpp"
 #include "latent/nav/emulate.hpp"
+#include "nav_common.hpp"
 #include "text_table.hpp"
 
 namespace latent::cli {
@@ -26,40 +27,11 @@ struct NavEmulateArgs {
 
 constexpr double deg = std::numbers::pi / 180.0;
 
-// "lat,lon,h" → geodetic; UsageError (exit 1) naming the flag when it is not three finite
-// numbers with |lat| < 90 and |lon| ≤ 360.
-nav::Geodetic parse_origin(const std::string& text) {
-  const auto parts = split_list(text);
-  const auto bad = [&](const std::string& why) {
-    return UsageError("--origin '" + text + "': " + why +
-                      "; expected lat,lon,h in degrees, degrees, metres, e.g. "
-                      "46.56906655,6.54108161,517.891");
-  };
-  if (parts.size() != 3) throw bad(fmt::format("{} value(s)", parts.size()));
-  double v[3];
-  for (int i = 0; i < 3; ++i) {
-    std::size_t used = 0;
-    try {
-      v[i] = std::stod(parts[static_cast<std::size_t>(i)], &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != parts[static_cast<std::size_t>(i)].size() || !std::isfinite(v[i]))
-      throw bad("'" + parts[static_cast<std::size_t>(i)] + "' is not a finite number");
-  }
-  if (!(std::abs(v[0]) < 90.0))
-    throw bad(fmt::format("latitude {}° is not inside (−90°, 90°)", v[0]));
-  if (!(std::abs(v[1]) <= 360.0))
-    throw bad(fmt::format("longitude {}° is not inside [−360°, 360°]", v[1]));
-  return {v[0] * deg, v[1] * deg, v[2]};
-}
-
 void run(const NavEmulateArgs& a) {
   const std::string ext = std::filesystem::path(a.output).extension().string();
   if (a.output != "-" && ext != ".csv")
     throw UsageError("-o " + a.output + ": expected a file name ending in .csv, or -");
-  nav::TrajectoryReadOptions read;
-  if (!a.origin.empty()) read.origin = parse_origin(a.origin);
+  const nav::TrajectoryReadOptions read = trajectory_read_options(a.origin);
   if (validate_only()) return;
   check_output_paths({{"-o", a.output}}, {a.trajectory});
   require_input_file(a.trajectory, "--trajectory");

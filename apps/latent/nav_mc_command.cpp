@@ -101,20 +101,10 @@ void run(const NavMcArgs& a) {
   if (!a.epochs.empty() && a.epochs != "-" && std::filesystem::path(a.epochs).extension() != ".csv")
     throw UsageError("--epochs " + a.epochs + ": expected a file name ending in .csv, or -");
   check_report_arg(a.report);
-  nav::TrajectoryReadOptions read;
-  if (!a.origin.empty()) {
-    const Eigen::Vector3d o = three_numbers("--origin", a.origin, "lat,lon,h [deg,deg,m]");
-    if (!(std::abs(o.x()) < 90)) throw UsageError("--origin: latitude outside (−90°, 90°)");
-    read.origin = nav::Geodetic{o.x() * deg, o.y() * deg, o.z()};
-  }
+  const nav::TrajectoryReadOptions read = trajectory_read_options(a.origin);
   nav::MonteCarloOptions o;
   for (const auto& text : a.outages) o.outages.push_back(parse_outage(text));
-  const Eigen::Vector3d sig =
-      three_numbers("--initial-sigma", a.initial_sigma, "position,velocity,attitude [m,m/s,deg]");
-  if ((sig.array() < 0).any()) throw UsageError("--initial-sigma: expected values ≥ 0");
-  o.filter.position_sigma_m = Eigen::Vector3d::Constant(sig[0]);
-  o.filter.velocity_sigma_m_s = Eigen::Vector3d::Constant(sig[1]);
-  o.filter.attitude_sigma_rad = Eigen::Vector3d::Constant(sig[2] * deg);
+  set_initial_sigma(o.filter, a.initial_sigma);
   if (!a.lever_arm.empty())
     o.filter.lever_arm_b = three_numbers("--lever-arm", a.lever_arm, "x,y,z [m] in the body frame");
   const auto units = split_list(a.noise_units);

@@ -35,12 +35,7 @@ void run(const NavRunArgs& a) {
     if (!path.empty() && path != "-" && std::filesystem::path(path).extension() != ".csv")
       throw UsageError(std::string(flag) + " " + path +
                        ": expected a file name ending in .csv, or -");
-  nav::TrajectoryReadOptions read;
-  if (!a.origin.empty()) {
-    const Eigen::Vector3d o = three_numbers("--origin", a.origin, "lat,lon,h [deg,deg,m]");
-    if (!(std::abs(o.x()) < 90)) throw UsageError("--origin: latitude outside (−90°, 90°)");
-    read.origin = nav::Geodetic{o.x() * deg, o.y() * deg, o.z()};
-  }
+  const nav::TrajectoryReadOptions read = trajectory_read_options(a.origin);
   const Eigen::Vector3d lever = a.lever_arm.empty() ? Eigen::Vector3d::Zero()
                                                     : three_numbers("--lever-arm", a.lever_arm,
                                                                     "x,y,z [m] in the body frame");
@@ -84,11 +79,7 @@ void run(const NavRunArgs& a) {
   // The initial state: the reference at its first epoch, velocity from its interpolant (as
   // `nav emulate` starts).
   const nav::TrajectoryInterpolant interp(tr);
-  nav::NavState start;
-  start.time_s = tr.time_s.front();
-  start.position = tr.position.front();
-  start.v_n = interp.velocity_n(start.time_s);
-  start.q_nb = nav::q_nb_from_euler(tr.attitude.front());
+  const nav::NavState start = initial_state(tr);
   const nav::InsRunResult r = nav::run_ins(start, imu, gnss, o);
   if (r.status != Status::ok) throw EstimationFailed(r.message);
 

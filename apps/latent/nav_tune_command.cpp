@@ -93,19 +93,9 @@ void run(const NavTuneArgs& a) {
     throw UsageError(
         "--start takes both sensors' start from the read-offs: not with "
         "--gyro-start/--accel-start");
-  nav::TrajectoryReadOptions read;
-  if (!a.origin.empty()) {
-    const Eigen::Vector3d o = three_numbers("--origin", a.origin, "lat,lon,h [deg,deg,m]");
-    if (!(std::abs(o.x()) < 90)) throw UsageError("--origin: latitude outside (−90°, 90°)");
-    read.origin = nav::Geodetic{o.x() * deg, o.y() * deg, o.z()};
-  }
-  const Eigen::Vector3d sig =
-      three_numbers("--initial-sigma", a.initial_sigma, "position,velocity,attitude [m,m/s,deg]");
-  if ((sig.array() < 0).any()) throw UsageError("--initial-sigma: expected values ≥ 0");
+  const nav::TrajectoryReadOptions read = trajectory_read_options(a.origin);
   nav::TuneOptions o;
-  o.run.filter.position_sigma_m = Eigen::Vector3d::Constant(sig[0]);
-  o.run.filter.velocity_sigma_m_s = Eigen::Vector3d::Constant(sig[1]);
-  o.run.filter.attitude_sigma_rad = Eigen::Vector3d::Constant(sig[2] * deg);
+  set_initial_sigma(o.run.filter, a.initial_sigma);
   if (!a.lever_arm.empty())
     o.run.filter.lever_arm_b =
         three_numbers("--lever-arm", a.lever_arm, "x,y,z [m] in the body frame");
@@ -158,12 +148,7 @@ void run(const NavTuneArgs& a) {
     }
   }
   // The initial state: the reference at its first epoch (as nav run starts).
-  const nav::TrajectoryInterpolant interp(tr);
-  nav::NavState start;
-  start.time_s = tr.time_s.front();
-  start.position = tr.position.front();
-  start.v_n = interp.velocity_n(start.time_s);
-  start.q_nb = nav::q_nb_from_euler(tr.attitude.front());
+  const nav::NavState start = initial_state(tr);
 
   ProgressLine progress(a.quiet);
   // At most max_iterations BFGS steps of a central gradient (2p runs) and a few line-search runs.
