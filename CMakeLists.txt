@@ -45,7 +45,13 @@ function(latent_module name)
 endfunction()
 
 latent_module(core DEPS Eigen3::Eigen Boost::boost OpenMP::OpenMP_CXX)
-latent_module(io DEPS latent::core nlohmann_json::nlohmann_json yaml-cpp ZLIB::ZLIB)
+# ROS bags (docs/data.md): SQLite for ROS 2 .db3, libbz2 and liblz4 (frame format) for ROS 1 chunks.
+find_package(SQLite3 REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+latent_module(io DEPS latent::core nlohmann_json::nlohmann_json yaml-cpp ZLIB::ZLIB
+  SQLite::SQLite3 BZip2::BZip2 PkgConfig::LZ4)
 latent_module(process DEPS latent::core)
 latent_module(variance DEPS latent::core)
 latent_module(gmwm DEPS latent::process latent::variance Ceres::ceres)

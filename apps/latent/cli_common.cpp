@@ -115,13 +115,15 @@ CLI::Validator file_name() {
 void add_input_args(CLI::App& cmd, InputArgs& a, bool several) {
   if (several) {
     cmd.add_option("input", a.paths,
-                   "Recording(s): CSV/TSV (.gz), NumPy .npy, or raw .f32/.f64 binary; several "
-                   "files are several recordings")
+                   "Recording(s): CSV/TSV (.gz), NumPy .npy, raw .f32/.f64 binary, ROS 1 .bag, "
+                   "ROS 2 .db3 or bag directory; several files are several recordings")
         ->required()
         ->expected(1, -1)
         ->check(file_name());
   } else {
-    cmd.add_option("input", a.path, "Recording: CSV/TSV (.gz), NumPy .npy, or raw .f32/.f64 binary")
+    cmd.add_option("input", a.path,
+                   "Recording: CSV/TSV (.gz), NumPy .npy, raw .f32/.f64 binary, ROS 1 .bag, ROS 2 "
+                   ".db3 or bag directory (bags detected by content)")
         ->required()
         ->check(file_name());
   }
@@ -144,6 +146,9 @@ void add_input_args(CLI::App& cmd, InputArgs& a, bool several) {
   cmd.add_option("--delimiter", a.delimiter,
                  "CSV delimiter: ',', ';', 'tab' or 'space' (default: detect)");
   cmd.add_flag("--no-header", a.no_header, "The CSV file has no header line");
+  cmd.add_option("--topic", a.topic,
+                 "Bag topic to read: sensor_msgs/Imu, MagneticField, geometry_msgs/Vector3Stamped "
+                 "or std_msgs/Float64 (default: the only sensor_msgs/Imu topic)");
 }
 
 void complete_inputs(InputArgs& a) {
@@ -164,6 +169,7 @@ io::SeriesReadOptions to_read_options(const InputArgs& a) {
   o.unit = a.unit;
   o.csv.columns = a.columns;
   o.csv.time_column = a.time_column;
+  o.topic = a.topic;
   if (a.no_header) o.csv.header = io::HeaderMode::absent;
   if (!a.delimiter.empty()) {
     if (a.delimiter == "tab" || a.delimiter == "\\t") {
@@ -184,8 +190,10 @@ void require_input_file(const std::string& path, const std::string& what) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     throw IoError(fmt::format("{} '{}': {}", what, path, std::strerror(errno)));
-  if (S_ISDIR(st.st_mode))
-    throw IoError(fmt::format("{} '{}': is a directory, expected a file", what, path));
+  if (S_ISDIR(st.st_mode) && io::detect_bag(path) != io::BagKind::ros2_dir)
+    throw IoError(fmt::format(
+        "{} '{}': is a directory, expected a file (or a ROS 2 bag directory with a metadata.yaml)",
+        what, path));
   if (::access(path.c_str(), R_OK) != 0)
     throw IoError(fmt::format("{} '{}': {}", what, path, std::strerror(errno)));
 }

@@ -41,6 +41,7 @@ struct InputArgs {
   std::string unit;        // --unit: signal unit for every column (overrides the header)
   std::string delimiter;   // --delimiter
   bool no_header = false;  // --no-header
+  std::string topic;       // --topic: the bag topic to read (default: the only sensor_msgs/Imu)
 };
 
 // Adds the input file (positional) and the flags above to `cmd`; with `several`, one or more
@@ -49,8 +50,9 @@ void add_input_args(CLI::App& cmd, InputArgs& a, bool several = false);
 // After parsing: path = paths[0] for a verb with several inputs, paths = {path} otherwise.
 void complete_inputs(InputArgs& a);
 io::SeriesReadOptions to_read_options(const InputArgs& a);
-// An input file named on the command line must exist and be readable, and not be a directory:
-// IoError (exit 2) naming `what` and the path otherwise.
+// An input file named on the command line must exist and be readable, and not be a directory
+// (except a ROS 2 bag directory, which holds a metadata.yaml): IoError (exit 2) naming `what` and
+// the path otherwise.
 void require_input_file(const std::string& path, const std::string& what);
 // Reads the selected columns; prints the reader's warnings (jitter, gaps) to stderr. Estimators
 // need finite samples: with require_finite (the default) a NaN/Inf is an error naming file, line,

@@ -83,7 +83,7 @@ calibrate::AxisInput si_axis(const Series& s, const calibrate::ImuAxis& ax, cons
   return in;
 }
 
-void run(InputArgs in, const ImuArgs& a) {
+void run(InputArgs in, ImuArgs a) {
   if (a.json && a.csv) throw UsageError("--json and --csv exclude each other");
   if (a.out_dir == "-") throw UsageError("-o -: expected a directory for the calibration files");
   check_report_arg(a.report);
@@ -114,6 +114,7 @@ void run(InputArgs in, const ImuArgs& a) {
                          (a.gyro_columns.empty() || a.accel_columns.empty() ? "" : ",") +
                          a.accel_columns;
   const io::SeriesFile file = load_input(in);
+  if (file.bag && !a.rostopic_given) a.rostopic = file.bag->topic;  // Kalibr's imu.yaml
   std::vector<std::string> names;
   for (const auto& s : file.series) names.push_back(s.name);
   std::vector<calibrate::ImuAxis> axes;
@@ -210,8 +211,10 @@ void register_imu_command(CLI::App& app) {
       ->check(CLI::IsMember({"wvic", "smallest-adequate"}))
       ->capture_default_str();
   add_gmwm_args(*cmd, a->g);
-  cmd->add_option("--rostopic", a->rostopic, "rostopic written into the Kalibr imu.yaml")
-      ->capture_default_str();
+  auto* rostopic = cmd->add_option("--rostopic", a->rostopic,
+                                   "rostopic written into the Kalibr imu.yaml (default for a bag: "
+                                   "the topic read)")
+                       ->capture_default_str();
   cmd->add_option("-o,--output", a->out_dir,
                   "Directory for summary.json, summary.csv, imu.yaml and the model files "
                   "(created if missing; files written only on success)")
@@ -220,5 +223,8 @@ void register_imu_command(CLI::App& app) {
   cmd->add_flag("--json", a->json, "Print summary.json on stdout instead of the table");
   cmd->add_flag("--csv", a->csv, "Print summary.csv (the datasheet table) on stdout");
   cmd->add_flag("-q,--quiet", a->quiet, "No table and no progress line on the terminal");
-  cmd->callback([in, a] { run(*in, *a); });
+  cmd->callback([in, a, rostopic] {
+    a->rostopic_given = rostopic->count() > 0;
+    run(*in, *a);
+  });
 }

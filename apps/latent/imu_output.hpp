@@ -19,8 +19,9 @@ struct ImuArgs {
   std::string criterion = "wvic";
   GmwmArgs g;
   std::string rostopic = "/imu0";
-  std::string out_dir;  // -o DIR
-  std::string report;   // --report FILE.html (besides DIR/report.html)
+  bool rostopic_given = false;  // --rostopic on the command line; else a bag's topic replaces it
+  std::string out_dir;          // -o DIR
+  std::string report;           // --report FILE.html (besides DIR/report.html)
   bool json = false, csv = false, quiet = false;
 };
 

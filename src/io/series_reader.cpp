@@ -82,7 +82,17 @@ SeriesFile load_series(const std::filesystem::path& path, const SeriesReadOption
     throw InvalidArgument("time_scale_s: " + std::to_string(options.time_scale_s) +
                           "; expected seconds per time unit (> 0), or 0 for the column's unit");
   }
-  if (options.rate_hz == 0.0 && options.csv.time_column.empty()) {
+  const bool detecting = options.format == FileFormat::detect ||
+                         options.format == FileFormat::ros1_bag ||
+                         options.format == FileFormat::ros2_bag;
+  const BagKind bag_kind = detecting ? detect_bag(path) : BagKind::none;
+  const bool is_bag = bag_kind != BagKind::none;
+  if (is_bag && !options.csv.time_column.empty()) {
+    throw InvalidArgument("time_column '" + options.csv.time_column + "': '" + path.string() +
+                          "' is a bag, whose time column is the message stamps; expected no "
+                          "time column");
+  }
+  if (!is_bag && options.rate_hz == 0.0 && options.csv.time_column.empty()) {
     throw InvalidArgument("rate_hz: not given and no time column for '" + path.string() +
                           "'; give the sampling rate (Hz) or the time column");
   }
@@ -96,11 +106,37 @@ SeriesFile load_series(const std::filesystem::path& path, const SeriesReadOption
     if (options.format == FileFormat::detect && ext == ".f32") dtype = RawDtype::f32;
     if (options.format == FileFormat::detect && ext == ".f64") dtype = RawDtype::f64;
   }
-  if (out.format == FileFormat::detect) {
+  if (is_bag) {
+    out.format = bag_kind == BagKind::ros1 ? FileFormat::ros1_bag : FileFormat::ros2_bag;
+  } else if (out.format == FileFormat::detect) {
     out.format = starts_with_npy_magic(path) ? FileFormat::npy : FileFormat::csv;
   }
   Table table;
   switch (out.format) {
+    case FileFormat::ros1_bag:
+    case FileFormat::ros2_bag: {
+      BagRead r = read_bag(path, BagReadOptions{options.topic});
+      // Moved, not copied: the decoded columns are the only copy of the data.
+      Table& all = r.table;
+      std::vector<std::size_t> idx;
+      if (options.csv.columns.empty()) {
+        for (std::size_t i = 0; i < all.cols(); ++i) idx.push_back(i);
+      } else {
+        idx = resolve_columns(options.csv.columns, all.names(), all.source);
+      }
+      std::vector<bool> taken(all.cols(), false);
+      for (auto i : idx) {
+        table.columns.push_back(taken[i] ? table.columns[static_cast<std::size_t>(
+                                               std::find(idx.begin(), idx.end(), i) - idx.begin())]
+                                         : std::move(all.columns[i]));
+        taken[i] = true;
+      }
+      table.time = std::move(all.time);
+      table.source = all.source;
+      all = {};
+      out.bag = std::move(r);
+      break;
+    }
     case FileFormat::npy:
       table = select(read_npy(path), options.csv);
       break;
@@ -116,8 +152,8 @@ SeriesFile load_series(const std::filesystem::path& path, const SeriesReadOption
   }
   out.rows = table.rows();
   double rate = options.rate_hz;
-  if (!options.csv.time_column.empty()) {
-    const double scale = time_scale(table.time, options.time_scale_s);
+  if (!options.csv.time_column.empty() || is_bag) {
+    const double scale = is_bag ? 1.0 : time_scale(table.time, options.time_scale_s);
     std::vector<double> t_s(table.time.values);
     for (auto& v : t_s) v *= scale;
     if (t_s.size() < 2 && rate == 0.0) {

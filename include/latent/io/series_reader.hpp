@@ -6,13 +6,15 @@
 #include <vector>
 
 #include "latent/core/series.hpp"
+#include "latent/io/bag.hpp"
 #include "latent/io/csv.hpp"
 #include "latent/io/rate.hpp"
 #include "latent/io/raw.hpp"
 
 namespace latent::io {
 
-enum class FileFormat { detect, csv, npy, raw };
+// ros1_bag / ros2_bag are detected by content only (docs/data.md "ROS bags").
+enum class FileFormat { detect, csv, npy, raw, ros1_bag, ros2_bag };
 
 struct SeriesReadOptions {
   FileFormat format = FileFormat::detect;  // detect: by extension (docs/data.md), then magic bytes
@@ -24,6 +26,9 @@ struct SeriesReadOptions {
       0.0;  // seconds per time unit; 0 = from the time column's unit (s, ms, us, ns), else 1
   std::string unit;  // unit for every series; empty = from the header
   RateOptions rate;  // jitter / gap thresholds for the inference
+  // Bags: the topic to read; empty = the only sensor_msgs/Imu topic. The header stamps are the time
+  // column (csv.time_column must be empty); csv.columns selects among the message's columns.
+  std::string topic;
 };
 
 struct SeriesFile {
@@ -32,10 +37,13 @@ struct SeriesFile {
   std::vector<std::string> warnings;       // jitter, gaps, given rate ≠ time column
   FileFormat format = FileFormat::detect;  // format actually read
   std::size_t rows = 0;
+  // For a bag: topic, type, every topic, the absolute start stamp (table.time is empty here).
+  std::optional<BagRead> bag;
 };
 
-// Throws IoError (file or content) or InvalidArgument (options): no rate given and no time column,
-// fewer than two times, non-monotonic time, unknown column.
+// Throws IoError (file or content) or InvalidArgument (options): no rate given and no time column
+// (not for bags: their stamps are the time column), fewer than two times, non-monotonic time,
+// unknown column or topic.
 SeriesFile load_series(const std::filesystem::path& path, const SeriesReadOptions& options = {});
 std::vector<Series> read_series(const std::filesystem::path& path,
                                 const SeriesReadOptions& options = {});
