@@ -11,6 +11,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang clang-14 libclang-rt-14-dev libfuzzer-14-dev clang-format
   python3 python3-numpy python3-matplotlib bc time
+  liblz4-dev libbz2-dev libsqlite3-dev
+  python3-rosbag python3-roslz4 python3-sensor-msgs python3-geometry-msgs python3-std-msgs
   chromium
 )
 # npm for the report's Vega builds: Debian's nodejs + npm, unless a Node.js with npm is already

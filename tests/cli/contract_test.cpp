@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "testing/ros_bags.hpp"
 #include "testing/temp_dir.hpp"
 
 extern char** environ;
@@ -429,6 +430,54 @@ TEST_F(CliContract, EveryVerbTreatsRateInputAndOutputAlike) {
   check({"15", "simulate --model 'WN(1)' --n 0 -o {new.csv}", 1, "expected an integer in [1,"});
   check({"15", "kf --model {nosuch.yaml} {w.csv} --rate 1", 2, "No such file or directory"});
   check({"15", "kf --model {adir} {w.csv} --rate 1", 2, "is a directory"});
+}
+
+// Issue 18: every verb that reads a recording refuses a corrupt or unreadable bag alike (exit 2,
+// the bag and what was wrong, no file). The bags are written here (by the real ROS 1 writer) so
+// that only this case pays for them.
+TEST_F(CliContract, EveryVerbRefusesABadBagAlike) {
+  const fs::path bags = *data_ / "bags";
+  fs::create_directory(bags);
+  const std::string error = write_test_bags(bags, 5, 300);
+  ASSERT_EQ(error, "");
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"bags/wrong_op.bag", "record at offset 4117: op code 0x09; expected 0x05 (chunk)"},
+      {"bags/truncated_chunk.bag", "data length 8265 runs past the end of the file"},
+      {"bags/chunk_past_end.bag", "chunk_pos"},
+      {"bags/index_past_end.bag", "index_pos"},
+      {"bags/bad_size.bag", "declares an uncompressed size of"},
+      {"bags/bad_size_lz4.bag", "declares an uncompressed size of"},
+      {"bags/md5.bag", "expected 6a62c6daae103f4ff57a132d6f95cec2"},
+      {"bags/v12.bag", "before 2.0"},
+      {"bags/x.mcap", "ros2 bag convert -i in_bag -o out.yaml"},
+      {"bags/mcapdir", "storage_identifier 'mcap'"},
+      {"bags/zstddir", "compression_format 'zstd'"},
+      {"bags/nomessages.db3", "no 'messages' table"},
+      {"bags/short_blob.db3", "message too short or malformed at field 'orientation'"},
+      {"bags/empty_topic.db3 --topic /quiet", "has no messages"},
+      {"bags/imu_none.bag --topic /nope", "no topic '/nope'; expected one of: "},
+      {"bags/imu_none.bag --topic /nope", "/imu (sensor_msgs/Imu, 300 messages)"},
+      {"bags/imu_none.bag --topic /note", "std_msgs/String, which latent does not read"},
+      {"bags/two_imu.db3", "2 sensor_msgs/Imu topics; give --topic NAME"},
+      {"bags/imu.db3 --time-column t", "is a bag, whose time column is the message stamps"},
+  };
+  const std::vector<std::pair<std::string, std::string>> verbs = {
+      {"allan", "-o {new.json}"},
+      {"wv", "-o {new.json}"},
+      {"fit --model WN", "-o {new.json} --model-out {new.txt}"},
+      {"select --model WN+RW", "-o {new.json}"},
+      {"kf --model {k_norate.yaml}", "-o {new.csv}"},
+      {"imu --model WN+RW", "-o {newdir}"},
+      {"info", "-o {new.json}"}};
+  for (const auto& [verb, out] : verbs)
+    for (const auto& [input, message] : bad) {
+      const auto sp = input.find(' ');
+      const std::string file = input.substr(0, sp);
+      const std::string flags = sp == std::string::npos ? "" : input.substr(sp);
+      // info lists the topics of a bag with several Imu topics instead (bag_cli_test.cpp).
+      if (verb == "info" && file == "bags/two_imu.db3") continue;
+      check({"18", verb + " {" + file + "}" + flags + " " + out, 2, message});
+    }
 }
 
 // Row 2: a FIFO is written through (its reader gets the bytes) and is still a FIFO afterwards.
