@@ -4,6 +4,7 @@
 #include <bzlib.h>
 #include <lz4frame.h>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <map>
@@ -315,9 +316,13 @@ std::span<const std::uint8_t> Ros1Reader::chunk_data(const Record& r) {
   } else if (comp != "bz2" && comp != "lz4") {
     fail(where, "chunk compression '" + std::string(comp) + "'; expected none, bz2 or lz4");
   }
-  if (size > kMaxChunk)
+  // LZ4 expands at most 255-fold; bz2 only within kMaxChunk (its ratio is not bounded usefully).
+  const std::uint64_t max_size =
+      comp == "lz4" ? std::min<std::uint64_t>(kMaxChunk, 256ull * r.data_len + 65536) : kMaxChunk;
+  if (size > max_size)
     fail(where, "chunk declares an uncompressed size of " + std::to_string(size) +
-                    " bytes; expected at most " + std::to_string(kMaxChunk));
+                    " bytes; expected at most " + std::to_string(max_size) + " for " +
+                    std::to_string(r.data_len) + " bytes of " + std::string(comp) + " data");
   if (size > chunk_cap_) {
     chunk_buf_.reset(new std::uint8_t[size]);
     chunk_cap_ = size;
@@ -455,7 +460,8 @@ BagRead Ros1Reader::read(const BagReadOptions& options) {
   for (const auto& [id, c] : conns_)
     if (c.topic == t.name) ids.insert(id);
   detail::BagColumns cols(type);
-  cols.reserve(t.count);
+  // The index's count, but never more than the file has bytes (a corrupt count must not allocate).
+  cols.reserve(std::min<std::uint64_t>(t.count, src_.size()));
   const bool header = type != BagMessageType::float64;
   const std::string what = "message of topic " + t.name + " (" + t.type + ")";
   for_each_message([&](std::uint32_t conn, std::int64_t time_ns, std::span<const std::uint8_t> d,
