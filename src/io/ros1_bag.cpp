@@ -56,7 +56,7 @@ std::uint64_t le64(const std::uint8_t* p) { return le32(p) | std::uint64_t(le32(
 // The fields of a record header (views into its bytes).
 // No allocation: a record header has a handful of fields (parsed once per message).
 struct Fields {
-  static constexpr std::size_t kMax = 32;  // further fields are ignored
+  static constexpr std::size_t kMax = 16;  // further fields are ignored (rosbag writes <= 8)
   std::optional<std::uint8_t> op;
   std::array<std::pair<std::string_view, std::string_view>, kMax> kv;
   std::size_t n = 0;
@@ -136,6 +136,10 @@ class Ros1Reader {
   std::vector<std::uint8_t> header_buf_, raw_buf_;
   std::unique_ptr<std::uint8_t[]> chunk_buf_;
   std::size_t chunk_cap_ = 0;
+  struct FreeLz4 {
+    void operator()(LZ4F_dctx* c) const { LZ4F_freeDecompressionContext(c); }
+  };
+  std::unique_ptr<LZ4F_dctx, FreeLz4> lz4_;
 };
 
 Fields Ros1Reader::parse_fields(std::span<const std::uint8_t> h, const Where& where) const {
@@ -345,11 +349,16 @@ std::span<const std::uint8_t> Ros1Reader::chunk_data(const Record& r) {
     if (rc != BZ_OK) fail(where, "corrupt bz2 chunk (libbz2 error " + std::to_string(rc) + ")");
     got = out_len;
   } else {
-    LZ4F_dctx* ctx = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)))
-      fail(where, "cannot create an lz4 decompression context");
-    std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> guard(
-        ctx, &LZ4F_freeDecompressionContext);
+    // One context for every chunk: a context per chunk allocates (and faults in) its block
+    // buffers each time, which cost more than the decompression.
+    if (!lz4_) {
+      LZ4F_dctx* ctx = nullptr;
+      if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)))
+        fail(where, "cannot create an lz4 decompression context");
+      lz4_.reset(ctx);
+    }
+    LZ4F_dctx* ctx = lz4_.get();
+    LZ4F_resetDecompressionContext(ctx);  // after an error in an earlier chunk
     std::size_t in_pos = 0;
     for (;;) {
       // Once the declared size is reached, a scratch buffer catches any further output.
