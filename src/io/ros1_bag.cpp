@@ -54,23 +54,33 @@ std::uint32_t le32(const std::uint8_t* p) {
 std::uint64_t le64(const std::uint8_t* p) { return le32(p) | std::uint64_t(le32(p + 4)) << 32; }
 
 // The fields of a record header (views into its bytes).
-// No allocation: a record header has a handful of fields (parsed once per message).
+// No allocation and no initialisation of the slots: a record header has a handful of fields, and
+// one is parsed per message.
 struct Fields {
   static constexpr std::size_t kMax = 16;  // further fields are ignored (rosbag writes <= 8)
+  struct Slot {
+    const char* key;
+    const char* value;
+    std::uint32_t key_len;
+    std::uint32_t value_len;
+  };
   std::optional<std::uint8_t> op;
-  std::array<std::pair<std::string_view, std::string_view>, kMax> kv;
+  Slot kv[kMax];  // the first n are set
   std::size_t n = 0;
   void set(std::string_view k, std::string_view v) {
     for (std::size_t i = 0; i < n; ++i)
-      if (kv[i].first == k) {
-        kv[i].second = v;
+      if (std::string_view(kv[i].key, kv[i].key_len) == k) {
+        kv[i].value = v.data();
+        kv[i].value_len = static_cast<std::uint32_t>(v.size());
         return;
       }
-    if (n < kMax) kv[n++] = {k, v};
+    if (n < kMax)
+      kv[n++] = {k.data(), v.data(), static_cast<std::uint32_t>(k.size()),
+                 static_cast<std::uint32_t>(v.size())};
   }
   std::string_view get(std::string_view k) const {
     for (std::size_t i = 0; i < n; ++i)
-      if (kv[i].first == k) return kv[i].second;
+      if (std::string_view(kv[i].key, kv[i].key_len) == k) return {kv[i].value, kv[i].value_len};
     return {};
   }
 };
