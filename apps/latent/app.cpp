@@ -17,6 +17,8 @@ int run_command_line(int argc, const char* const* argv) {
   CLI::App app{
       "latent: characterise, model and estimate latent error processes of sensors\n"
       "(Allan and wavelet variance, GMWM, Kalman filtering)\n"
+      "Recordings: CSV/TSV (.gz), NumPy .npy, raw .f32/.f64, ROS 1 .bag and ROS 2 .db3 bags\n"
+      "(--topic NAME; default: the only sensor_msgs/Imu topic), see docs/data.md.\n"
       "Exit codes: 0 ok, 1 usage (flags), 2 bad input (files, their content, model text),\n"
       "3 estimation failed. An output file is written only when the exit code is 0."};
   app.set_version_flag("--version", "latent 0.1.0");
