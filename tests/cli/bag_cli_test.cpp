@@ -28,15 +28,18 @@ TEST_F(BagCli, EveryVerbReadsEveryBagKind) {
     std::ofstream f(k);
     f << "model: \"RW(gamma2=0.5)+WN(sigma2=2)\"\n";
   }
-  for (const char* bag : {"imu_lz4.bag", "imu_bz2.bag", "imu.db3", "bagdir"}) {
-    const std::vector<std::string> verbs = {"allan", "wv", "fit --model WN+RW",
-                                            "select --model WN+RW", "kf --model '" + k + "'"};
-    for (const std::string& verb : verbs) {
-      const std::string cols = verb.starts_with("kf") ? " --columns gyro_y" : "";
-      const auto r = run_cli(verb + " " + q(bag) + cols + " --json", dir_.path());
-      ASSERT_EQ(r.exit_code, 0) << verb << " " << bag << ": " << r.err;
-      EXPECT_FALSE(nlohmann::json::parse(r.out).empty());
-    }
+  const std::vector<std::string> verbs = {"allan", "wv", "fit --model WN+RW",
+                                          "select --model WN+RW", "kf --model '" + k + "'"};
+  const std::vector<std::string> bags = {"imu_lz4.bag", "imu_bz2.bag", "imu.db3", "bagdir",
+                                         "imu_none.bag"};
+  // Each verb on another kind of bag (they share load_input); info on every kind.
+  for (std::size_t v = 0; v < verbs.size(); ++v) {
+    const std::string cols = verbs[v].starts_with("kf") ? " --columns gyro_y" : "";
+    const auto r = run_cli(verbs[v] + " " + q(bags[v]) + cols + " --json", dir_.path());
+    ASSERT_EQ(r.exit_code, 0) << verbs[v] << " " << bags[v] << ": " << r.err;
+    EXPECT_FALSE(nlohmann::json::parse(r.out).empty());
+  }
+  for (const auto& bag : bags) {
     const auto r = run_cli("info " + q(bag) + " --json", dir_.path());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);

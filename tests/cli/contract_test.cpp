@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -469,8 +470,15 @@ TEST_F(CliContract, EveryVerbRefusesABadBagAlike) {
       {"kf --model {k_norate.yaml}", "-o {new.csv}"},
       {"imu --model WN+RW", "-o {newdir}"},
       {"info", "-o {new.json}"}};
+  // Every bad bag with allan and info; every other verb with one of each kind (ROS 1 content,
+  // refused format, ROS 2 content, topic choice): the verbs share load_input, and each run costs a
+  // process (under ASan, seconds).
+  const std::vector<std::string> each_verb = {
+      "bags/wrong_op.bag", "bags/x.mcap", "bags/short_blob.db3", "bags/imu_none.bag --topic /nope"};
   for (const auto& [verb, out] : verbs)
     for (const auto& [input, message] : bad) {
+      const bool all = verb == "allan" || verb == "info";
+      if (!all && std::find(each_verb.begin(), each_verb.end(), input) == each_verb.end()) continue;
       const auto sp = input.find(' ');
       const std::string file = input.substr(0, sp);
       const std::string flags = sp == std::string::npos ? "" : input.substr(sp);
