@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <numbers>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -26,8 +25,6 @@
 
 namespace latent::cli {
 namespace {
-
-constexpr double deg = std::numbers::pi / 180.0;
 
 struct NavMcArgs {
   std::string trajectory, origin, truth_gyro, truth_accel, gyro_model, accel_model, lever_arm;
@@ -130,7 +127,7 @@ void run(const NavMcArgs& a) {
   if (!a.noise_recording.empty()) inputs.push_back(a.noise_recording);
   for (const auto* m : {&a.truth_gyro, &a.truth_accel, &a.gyro_model, &a.accel_model})
     for (const auto& f : model_arg_files(*m)) inputs.push_back(f);
-  for (const auto& spec : compare_specs(a))
+  for (const auto& spec : specs)
     for (const auto& f : sensor_model_files(spec.second)) inputs.push_back(f);
   for (const auto* m : {&a.truth_model, &a.filter_model})
     if (!m->empty())

@@ -3,7 +3,6 @@
 // (docs/navigation.md "latent nav run").
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 
 #include <fmt/core.h>
 
@@ -20,8 +19,6 @@
 
 namespace latent::cli {
 namespace {
-
-constexpr double deg = std::numbers::pi / 180.0;
 
 struct NavRunArgs {
   std::string trajectory, imu, gnss, origin, gyro_model, accel_model, lever_arm, output, errors;

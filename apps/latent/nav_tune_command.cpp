@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 #include <tuple>
 
@@ -28,7 +27,6 @@ namespace latent::cli {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double deg = std::numbers::pi / 180.0;
 
 struct NavTuneArgs {
   std::string trajectory, imu, gnss, origin, start, gyro_start, accel_start, lever_arm, output;

@@ -32,7 +32,6 @@ TuneResult tune(const NavState& initial, const ImuSamples& imu, const std::vecto
   run.keep_epochs = false;
   int evaluations = 0;
   double best = -std::numeric_limits<double>::infinity();
-  std::size_t used = 0;
   const auto loglik = [&](const Eigen::VectorXd& x) -> double {
     ++evaluations;
     try {
@@ -42,7 +41,6 @@ TuneResult tune(const NavState& initial, const ImuSamples& imu, const std::vecto
       run.filter.accel_models.assign(has_a ? 3 : 0, accel);
       const InsRunResult r = run_ins(initial, imu, gnss, run);
       if (r.status != Status::ok || !std::isfinite(r.loglik)) return -INFINITY;
-      used = r.gnss_used;
       if (r.loglik > best) best = r.loglik;
       if (o.progress) o.progress(evaluations, best);
       return r.loglik;
@@ -60,6 +58,7 @@ TuneResult tune(const NavState& initial, const ImuSamples& imu, const std::vecto
     if (r.status != Status::ok)
       throw InvalidArgument("tune: the filter with the start models fails: " + r.message);
     res.loglik_start = r.loglik;
+    res.gnss_used = r.gnss_used;  // the same fixes in every run
   }
   statespace::detail::BfgsOptions bo;
   bo.max_iterations = o.max_iterations;
@@ -74,7 +73,6 @@ TuneResult tune(const NavState& initial, const ImuSamples& imu, const std::vecto
   res.gyro = has_g ? gyro : process::Model{};
   res.accel = has_a ? accel : process::Model{};
   res.loglik = -br.f;
-  res.gnss_used = used;
   res.iterations = br.iterations;
   res.evaluations = evaluations;
   res.status = br.converged ? Status::ok : Status::not_converged;

@@ -3,6 +3,7 @@
 #include "latent/nav/tune.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +98,21 @@ TEST(NavTune, FindsALikelihoodAtLeastTheTruthsFromAWrongStart) {
   EXPECT_LT(dist(r.gyro[0].values()(0), 1e-6), dist(1e-5, 1e-6)) << r.gyro.to_string();
   EXPECT_EQ(calls + 1, r.evaluations);  // every evaluation but the start's is reported
   EXPECT_GT(r.evaluations, 10);
+}
+
+// `nav tune --start` turns a bias-instability read-off into a GM with T_c = τ_B/1.89 and σ_gm =
+// B·0.664/0.618 (apps/latent/nav_tune_command.cpp): the first-order GM's Allan deviation peaks at
+// 0.618 σ_gm near τ = 1.89 T_c. Checked on the model's own AV (T_c = 100 s at 100 Hz, τ on a grid
+// of 0.1 % steps): peak within 0.5 % of 0.618 σ, at τ within 1 % of 1.89 T_c.
+TEST(NavTune, TheStartsGaussMarkovPeakRule) {
+  const auto gm = at_100hz("GM(beta=0.01,sigma2_gm=1)");
+  std::vector<double> n;
+  for (double tau = 50; tau < 500; tau *= 1.001) n.push_back(tau * 100);
+  const Eigen::VectorXd av = gm.allan_variance(n);
+  Eigen::Index k = 0;
+  const double peak = std::sqrt(av.maxCoeff(&k));
+  EXPECT_NEAR(peak / 0.618, 1.0, 5e-3);
+  EXPECT_NEAR(n[static_cast<std::size_t>(k)] / 100 / (1.89 * 100), 1.0, 1e-2);
 }
 
 TEST(NavTune, RefusesNoStartAModelWithoutValuesAndNoFix) {
