@@ -10,6 +10,7 @@
 #include "latent/core/distributions.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/units.hpp"
+#include "latent/process/conversions.hpp"
 
 namespace latent::calibrate {
 namespace {
@@ -93,17 +94,14 @@ WhiteNoise white_noise_density(const gmwm::Fit& fit, double confidence) {
       S += c.values()(0) / f;  // N² = σ²/f
       grad(off) += 1.0 / f;
       any = true;
-    } else if (code == "GM") {
-      const double beta = c.values()(0), s2 = c.values()(1);
-      if (!(beta > 0.0) || 1.0 / beta > 1.0 / f) continue;  // T_c > Δt: not white at τ ≥ Δt
-      // The sampled AR1's long-run variance σ²(1+φ)/(1−φ), φ = e^{−β/f}, is what the Allan
-      // variance sees at n ≫ T_c f samples: AV(n) → LRV/n = N²/τ with N² = LRV/f. The continuous
-      // PSD 2σ²_gm/β is its limit for β ≪ f, and 20–42 % smaller at βΔt = 1.8–3.2.
-      const double phi = std::exp(-beta / f), g = (1.0 + phi) / (1.0 - phi);
-      S += s2 * g / f;
-      grad(off) += s2 / f * (2.0 / ((1.0 - phi) * (1.0 - phi))) * (-phi / f);
-      grad(off + 1) += g / f;
-      w.folded_gm.push_back(k);
+    } else if (const auto e = process::white_equivalent(c)) {
+      // A GM (or AR1) faster than one sample: its long-run variance is what the Allan variance
+      // sees at n ≫ T_c f samples (AV(n) → LRV/n = N²/τ with N² = LRV/f); the continuous PSD
+      // 2σ²_gm/β is its limit for β ≪ f, and 20–42 % smaller at βΔt = 1.8–3.2.
+      S += e->variance / f;
+      grad(off) += e->gradient(0) / f;
+      grad(off + 1) += e->gradient(1) / f;
+      w.folded_white.push_back(k);
       any = true;
     }
   }
@@ -241,12 +239,13 @@ std::optional<io::KalibrImu> kalibr_export(const ImuCalibration& c) {
     const WhiteNoise wn = white_noise_density(fit, 1.0 - fit.settings.alpha);
     const double nd = wn.found ? wn.value : 0.0;
     const bool has_wn = wn.found;
-    if (!wn.folded_gm.empty()) white_folded.push_back(a.column);
+    if (!wn.folded_white.empty()) white_folded.push_back(a.column);
     for (const auto& e : fit.engineering) {
       const std::string code(fit.model[e.component].code());
       if (code == "RW" && e.name == "rate_random_walk") rw2 += e.value * e.value;
       if (code == "GM" && e.name == "driving_psd" &&
-          std::find(wn.folded_gm.begin(), wn.folded_gm.end(), e.component) == wn.folded_gm.end()) {
+          std::find(wn.folded_white.begin(), wn.folded_white.end(), e.component) ==
+              wn.folded_white.end()) {
         rw2 += e.value;
         folded.push_back(a.column);
       }

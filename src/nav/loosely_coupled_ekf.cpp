@@ -7,6 +7,7 @@
 
 #include "latent/core/error.hpp"
 #include "latent/nav/attitude.hpp"
+#include "latent/process/conversions.hpp"
 #include "latent/statespace/augment.hpp"
 
 namespace latent::nav {
@@ -31,21 +32,12 @@ process::Model filter_channel_model(const process::Model& m, std::vector<std::st
   std::optional<std::size_t> wn;
   for (std::size_t k = 0; k < m.size(); ++k) {
     const auto& c = m[k];
-    const std::string code(c.code());
-    double lrv = -1.0;
-    if (code == "GM" && c.has_values() && f > 0) {
-      const double phi = std::exp(-c.values()(0) / f);
-      if (phi < std::exp(-1.0)) lrv = c.values()(1) * (1.0 + phi) / (1.0 - phi);
-    } else if (code == "AR1" && c.has_values()) {
-      const double phi = c.values()(0);
-      if (phi < std::exp(-1.0)) lrv = c.values()(1) / ((1.0 - phi) * (1.0 - phi));
-    }
-    if (lrv >= 0.0) {
-      white += lrv;
+    if (const auto w = process::white_equivalent(c)) {
+      white += w->variance;
       if (folded) folded->push_back(c.to_string());
       continue;
     }
-    if (code == "WN") wn = out.size();
+    if (c.code() == "WN") wn = out.size();
     out.add(c.clone());
   }
   if (white > 0.0) {

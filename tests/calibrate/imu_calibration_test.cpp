@@ -133,7 +133,7 @@ TEST(ImuCalibration, AGmFasterThanOneSampleCountsAsWhiteNoise) {
     const double av = m.allan_variance(std::span<const double>(&n, 1))(0);
     EXPECT_NEAR(std::sqrt(av * n / 100) / w.value, 1.0, 2e-3);
   }
-  ASSERT_EQ(w.folded_gm.size(), 1u);
+  ASSERT_EQ(w.folded_white.size(), 1u);
   EXPECT_TRUE(std::isnan(w.low));  // a zero covariance gives no interval
   // With a WN the densities add in power; its interval follows Cov(θ̂) by the delta method.
   f = fit_of("WN(sigma2=1e-4)+GM(beta=200,sigma2_gm=1e-4)");

@@ -11,6 +11,7 @@
 
 #include "latent/core/error.hpp"
 #include "latent/process/bias_instability.hpp"
+#include "latent/process/conversions.hpp"
 #include "latent/process/model.hpp"
 #include "process_test_util.hpp"
 
@@ -434,6 +435,42 @@ TEST(BiasInstability, AllanPlateauInsideTheBand) {
   // At f = 100 Hz, β_k = 2π·0.1·10^{(k−9)/3} ≤ 100π keeps k ≤ 17: 18 components.
   EXPECT_EQ(bias_instability_components(B, fc, f).size(), 18u);
   EXPECT_THROW(bias_instability_components(-1.0, fc), InvalidArgument);
+}
+
+// white_equivalent: a GM or AR1 faster than one sample (φ < e⁻¹) has the long-run variance
+// σ²(1+φ)/(1−φ) (GM) or σ²/(1−φ)² (AR1), which equals Σ_h γ(h) of its autocovariance; its gradient
+// matches central differences; slower components, φ = e⁻¹ exactly, and other codes give nullopt.
+TEST(WhiteEquivalent, LongRunVarianceOfComponentsFasterThanOneSample) {
+  for (const char* text :
+       {"GM(beta=318,sigma2_gm=5.8e-5)", "AR1(phi=-0.3,sigma2=2e-6)", "AR1(phi=0.2,sigma2=1e-4)"}) {
+    SCOPED_TRACE(text);
+    auto m = Model::parse(text);
+    m.set_rate_hz(100);
+    const auto w = white_equivalent(m[0]);
+    ASSERT_TRUE(w.has_value());
+    double sum = m.autocovariance(0);
+    for (std::int64_t h = 1; h < 200; ++h) sum += 2.0 * m.autocovariance(h);
+    EXPECT_NEAR(w->variance / sum, 1.0, 1e-12);
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::VectorXd v = m.values();
+      const double step = 1e-6 * std::abs(v(k));
+      Eigen::VectorXd up = v, down = v;
+      up(k) += step;
+      down(k) -= step;
+      auto mu = m, md = m;
+      mu.set_values(up);
+      md.set_values(down);
+      const double d =
+          (white_equivalent(mu[0])->variance - white_equivalent(md[0])->variance) / (2 * step);
+      EXPECT_NEAR(w->gradient(k) / d, 1.0, 1e-6) << k;
+    }
+  }
+  for (const char* text : {"GM(beta=50,sigma2_gm=1e-4)", "GM(beta=100,sigma2_gm=1e-4)",
+                           "AR1(phi=0.9,sigma2=1e-4)", "WN(sigma2=1e-4)", "RW(gamma2=1e-9)"}) {
+    auto m = Model::parse(text);
+    m.set_rate_hz(100);
+    EXPECT_FALSE(white_equivalent(m[0]).has_value()) << text;
+  }
 }
 
 }  // namespace

@@ -110,7 +110,8 @@ struct WhiteNoise {
   double value = 0.0;
   double low = 0.0;  // NaN without interval
   double high = 0.0;
-  std::vector<std::size_t> folded_gm;  // component indices of the GMs counted as white
+  std::vector<std::size_t>
+      folded_white;  // indices of the GMs and AR1s counted as white (process::white_equivalent)
 };
 WhiteNoise white_noise_density(const gmwm::Fit& fit, double confidence);
 
