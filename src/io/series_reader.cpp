@@ -26,7 +26,7 @@ bool starts_with_npy_magic(const std::filesystem::path& path) {
   return in.gcount() == 6 && std::string_view(m, 6) == std::string_view("\x93NUMPY", 6);
 }
 
-// Applies csv.columns / csv.time_column to a table whose columns are all present (npy, raw).
+// Applies csv.columns / csv.time_column to a table whose columns are all present (npy, raw, bags).
 Table select(Table all, const CsvOptions& opt) {
   const auto names = all.names();
   Table t;
@@ -44,7 +44,17 @@ Table select(Table all, const CsvOptions& opt) {
   } else {
     idx = resolve_columns(opt.columns, names, all.source);
   }
-  for (auto i : idx) t.columns.push_back(all.columns[i]);
+  // Moved, not copied (the read columns are the only copy of the data); a column selected twice
+  // is copied from where it went first.
+  std::vector<std::size_t> first(all.cols(), all.cols());
+  for (auto i : idx) {
+    if (first[i] == all.cols()) {
+      first[i] = t.columns.size();
+      t.columns.push_back(std::move(all.columns[i]));
+    } else {
+      t.columns.push_back(t.columns[first[i]]);
+    }
+  }
   return t;
 }
 
@@ -116,24 +126,10 @@ SeriesFile load_series(const std::filesystem::path& path, const SeriesReadOption
     case FileFormat::ros1_bag:
     case FileFormat::ros2_bag: {
       BagRead r = read_bag(path, BagReadOptions{options.topic});
-      // Moved, not copied: the decoded columns are the only copy of the data.
-      Table& all = r.table;
-      std::vector<std::size_t> idx;
-      if (options.csv.columns.empty()) {
-        for (std::size_t i = 0; i < all.cols(); ++i) idx.push_back(i);
-      } else {
-        idx = resolve_columns(options.csv.columns, all.names(), all.source);
-      }
-      std::vector<bool> taken(all.cols(), false);
-      for (auto i : idx) {
-        table.columns.push_back(taken[i] ? table.columns[static_cast<std::size_t>(
-                                               std::find(idx.begin(), idx.end(), i) - idx.begin())]
-                                         : std::move(all.columns[i]));
-        taken[i] = true;
-      }
-      table.time = std::move(all.time);
-      table.source = all.source;
-      all = {};
+      Column time = std::move(r.table.time);
+      table = select(std::move(r.table), options.csv);
+      table.time = std::move(time);
+      r.table = {};
       out.bag = std::move(r);
       break;
     }
