@@ -90,7 +90,8 @@ TEST(NavTune, FindsALikelihoodAtLeastTheTruthsFromAWrongStart) {
   at_truth.filter.accel_models.assign(3, accel);
   const double truth = run_ins(t.initial, t.imu, t.gnss, at_truth).loglik;
   EXPECT_GT(r.loglik, r.loglik_start);
-  EXPECT_GE(r.loglik, truth - 0.5) << "truth " << truth << ", tuned " << r.loglik;
+  // Up to the optimiser's stopping rule (an expected further gain below 1e-3).
+  EXPECT_GE(r.loglik, truth - 1e-3) << "truth " << truth << ", tuned " << r.loglik;
   EXPECT_EQ(r.gyro.to_string().substr(0, 3), "WN(");
   // Each white-noise variance ends nearer the truth than it started (log distance).
   const auto dist = [](double a, double b) { return std::abs(std::log(a / b)); };
