@@ -73,13 +73,74 @@ int b1_noise(const std::vector<double>& freq_means) {
   return alphas[best];
 }
 
+// Howe's total-variance EDF for the FM noises, b·(N/m) − c (SP 1065, TOTVAR EDF table).
+double total_edf(int alpha, std::int64_t m, std::int64_t n_phase) {
+  struct Bc {
+    double b, c;
+  };
+  constexpr Bc tab[] = {{0.93, 0.36}, {1.17, 0.22}, {1.50, 0.0}};  // RWFM, FFM, WFM
+  const double r = static_cast<double>(n_phase) / static_cast<double>(m);
+  const auto& bc = tab[std::clamp(alpha + 2, 0, 2)];
+  return std::max(bc.b * r - bc.c, 0.0);
+}
+
 }  // namespace
+
+bool has_intervals(AllanType t) {
+  switch (t) {
+    case AllanType::modified_total:
+    case AllanType::hadamard_total:
+    case AllanType::theo1:
+    case AllanType::mtie:
+    case AllanType::tie_rms:
+      return false;
+    default:
+      return true;
+  }
+}
+
+double equivalent_dof(AllanType t, int alpha, std::int64_t m, std::int64_t n) {
+  switch (t) {
+    case AllanType::overlapping:
+      return greenhall_edf(alpha, 2, m, m, m, n);
+    case AllanType::non_overlapping:
+      return greenhall_edf(alpha, 2, m, m, 1, n);
+    case AllanType::modified:
+      return greenhall_edf(alpha, 2, m, 1, m, n);
+    case AllanType::hadamard:
+      return greenhall_edf(alpha, 3, m, m, m, n);
+    case AllanType::hadamard_non_overlapping:
+      return greenhall_edf(alpha, 3, m, m, 1, n);
+    case AllanType::total: {
+      // FM noises: Howe's b·N/m − c. PM noises, which its table leaves out, as Stable32's totdev
+      // intervals imply (tests/variance/stable32_total_reference_test.cpp): white PM the
+      // overlapping Allan EDF, flicker PM the overlapping Allan approximation of SP 1065,
+      // exp(√(ln((N − 1)/2m) · ln((2m + 1)(N − 1)/4))).
+      if (alpha <= 0) return total_edf(alpha, m, n);
+      if (alpha == 2) return greenhall_edf(alpha, 2, m, m, m, n);
+      const double nm1 = static_cast<double>(n - 1), md = static_cast<double>(m);
+      const double a = std::log(nm1 / (2.0 * md)), b = std::log((2.0 * md + 1.0) * nm1 / 4.0);
+      return a > 0 && b > 0 ? std::exp(std::sqrt(a * b)) : 0.0;
+    }
+    case AllanType::modified_total:
+    case AllanType::hadamard_total:
+      // Not yet: Stable32's intervals for these imply EDFs that neither Howe's tables nor the
+      // Greenhall EDF of the modified Allan / overlapping Hadamard variance reproduce.
+    case AllanType::theo1:
+    case AllanType::mtie:
+    case AllanType::tie_rms:
+      return 0.0;
+  }
+  return 0.0;
+}
 
 int identify_noise(std::span<const double> data, bool phase, std::int64_t m, AllanType type,
                    double /*tau0*/) {
   std::vector<double> z = prepare(data, phase, m);
-  const int dmax =
-      (type == AllanType::hadamard || type == AllanType::hadamard_non_overlapping) ? 3 : 2;
+  const int dmax = (type == AllanType::hadamard || type == AllanType::hadamard_non_overlapping ||
+                    type == AllanType::hadamard_total)
+                       ? 3
+                       : 2;
   if (z.size() >= 30) {
     for (int d = 0;; ++d) {
       const double r1 = lag1_autocorrelation(z);
@@ -144,31 +205,13 @@ void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<c
   std::span<const double> data = phase_input ? x : y;
   const double p_hi = 0.5 * (1.0 + opt.confidence);
   const double p_lo = 0.5 * (1.0 - opt.confidence);
+  if (!has_intervals(r.type)) return;
   for (std::size_t i = 0; i < r.m.size(); ++i) {
     const std::int64_t m = r.m[i];
     const int alpha =
         opt.noise_alpha ? *opt.noise_alpha : identify_noise(data, phase_input, m, r.type, tau0);
     r.alpha[i] = alpha;
-    int d = 2;
-    std::int64_t F = m, S = m;
-    switch (r.type) {
-      case AllanType::overlapping:
-        break;
-      case AllanType::non_overlapping:
-        S = 1;
-        break;
-      case AllanType::modified:
-        F = 1;
-        break;
-      case AllanType::hadamard:
-        d = 3;
-        break;
-      case AllanType::hadamard_non_overlapping:
-        d = 3;
-        S = 1;
-        break;
-    }
-    const double edf = greenhall_edf(alpha, d, m, F, S, n_phase);
+    const double edf = equivalent_dof(r.type, alpha, m, n_phase);
     const double dev = r.deviation[i];
     if (edf > 0 && std::isfinite(dev)) {
       r.edf[i] = edf;

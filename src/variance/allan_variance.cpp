@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "latent/core/screen.hpp"
 #include "variance/allan_intervals.hpp"
 #include "variance/haar_pyramid.hpp"
+#include "variance/total_variance.hpp"
 
 namespace latent::variance {
 namespace {
@@ -19,6 +21,14 @@ int stop_ratio(AllanType t) {
     case AllanType::non_overlapping:
     case AllanType::hadamard_non_overlapping:
       return 5;
+    case AllanType::total:
+      return 2;
+    case AllanType::modified_total:
+    case AllanType::hadamard_total:
+      return 3;
+    case AllanType::theo1:
+    case AllanType::mtie:
+      return 1;
     default:
       return 4;
   }
@@ -31,10 +41,18 @@ std::int64_t max_m_defined(std::int64_t n_phase, AllanType t) {
     case AllanType::non_overlapping:
       return (n_phase - 1) / 2;
     case AllanType::modified:
-      return (n_phase + 1) / 3;  // N − 3m + 1 ≥ 1
+    case AllanType::modified_total:
+      return n_phase / 3;  // N − 3m + 1 ≥ 1
     case AllanType::hadamard:
     case AllanType::hadamard_non_overlapping:
+    case AllanType::hadamard_total:  // 3m ≤ N − 1 frequency points
       return (n_phase - 1) / 3;
+    case AllanType::total:
+      return n_phase - 2;  // the reflection reaches m points beyond each end
+    case AllanType::theo1:
+    case AllanType::mtie:
+    case AllanType::tie_rms:
+      return n_phase - 1;
   }
   return 0;
 }
@@ -125,6 +143,13 @@ AllanResult compute(std::span<const double> x_phase, std::span<const double> y_f
   const bool octave =
       std::all_of(r.m.begin(), r.m.end(), [](std::int64_t m) { return (m & (m - 1)) == 0; });
   std::vector<double> wv_sums;
+  // Hadamard total works on fractional frequency: y_i = (x_{i+1} − x_i)/τ₀.
+  std::vector<double> y_of_x;
+  if (opt.type == AllanType::hadamard_total) {
+    y_of_x.resize(x_phase.size() - 1);
+    for (std::size_t i = 0; i + 1 < x_phase.size(); ++i)
+      y_of_x[i] = (x_phase[i + 1] - x_phase[i]) / tau0;
+  }
   if (opt.type == AllanType::overlapping && octave && !y_freq.empty() && k > 0) {
     const int top = static_cast<int>(std::log2(static_cast<double>(r.m.back()))) + 1;
     const auto sums = detail::haar_modwt_sums(y_freq, top);
@@ -136,7 +161,8 @@ AllanResult compute(std::span<const double> x_phase, std::span<const double> y_f
     r.tau_s[i] = tau;
     std::int64_t terms = 0;
     long double s = 0;
-    double norm = 0;  // variance = s / (norm · terms)
+    double norm = 0;               // variance = s / (norm · terms)
+    std::optional<double> direct;  // or the variance itself (the statistics of total_variance.hpp)
     switch (opt.type) {
       case AllanType::overlapping:
         if (!wv_sums.empty()) {
@@ -166,10 +192,33 @@ AllanResult compute(std::span<const double> x_phase, std::span<const double> y_f
         s = sum_sq_diff(x_phase, m, 3, m, terms);
         norm = 6.0 * tau * tau;
         break;
+      case AllanType::total:
+        direct = detail::total_variance(x_phase, m, tau0, terms);
+        break;
+      case AllanType::modified_total:
+        direct = detail::modified_total_variance(x_phase, m, tau0, terms);
+        break;
+      case AllanType::hadamard_total:
+        direct = detail::hadamard_total_variance(y_of_x, m, tau0, terms);
+        break;
+      case AllanType::theo1:
+        direct = detail::theo1_variance(x_phase, m, tau0, terms);
+        r.tau_s[i] = 0.75 * tau;
+        break;
+      case AllanType::mtie:
+        direct = std::pow(detail::mtie(x_phase, m, terms), 2);  // variance = value²
+        break;
+      case AllanType::tie_rms:
+        direct = std::pow(detail::tie_rms(x_phase, m, terms), 2);
+        break;
     }
     r.n_terms[i] = terms;
-    r.variance[i] = terms > 0 ? static_cast<double>(s / (static_cast<long double>(norm) * terms))
-                              : std::nan("");
+    if (direct) {
+      r.variance[i] = terms > 0 ? *direct : std::nan("");
+    } else {
+      r.variance[i] = terms > 0 ? static_cast<double>(s / (static_cast<long double>(norm) * terms))
+                                : std::nan("");
+    }
     r.deviation[i] = std::sqrt(r.variance[i]);
   }
   if (opt.intervals) detail::fill_allan_intervals(r, x_phase, y_freq, phase_input, opt);
@@ -219,16 +268,29 @@ std::vector<std::int64_t> cluster_sizes(std::int64_t n_samples, AllanType type,
         if (m < 1)
           throw InvalidArgument("cluster_sizes: explicit m = " + std::to_string(m) +
                                 ", expected values ≥ 1");
+        if (type == AllanType::theo1 && m % 2 != 0)
+          throw InvalidArgument("cluster_sizes: explicit m = " + std::to_string(m) +
+                                " for Theo1, expected an even averaging factor");
         out.push_back(m);
       }
       break;
   }
+  // Theo1 is defined at even m; on the grids Stable32's smallest Theo1 factor, 10, is the first.
+  if (type == AllanType::theo1 && grid.kind != TauGridKind::explicit_m)
+    std::erase_if(out, [](std::int64_t m) { return m < 10 || m % 2 != 0; });
   return out;
 }
+
+bool is_time_error(AllanType t) { return t == AllanType::mtie || t == AllanType::tie_rms; }
 
 AllanResult allan_variance(std::span<const double> y, double rate_hz, const AllanOptions& opt) {
   check_series(y, "allan_variance", "y", 2);
   check_options(opt, "allan_variance");
+  if (is_time_error(opt.type))
+    throw InvalidArgument(
+        "allan_variance: MTIE and TIE rms are time errors of phase data, and this is frequency "
+        "(rate) data; integrating it first would remove its mean frequency, which these "
+        "statistics must keep: pass phase samples [s] (allan_variance_phase, --data phase)");
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
     throw InvalidArgument("allan_variance: rate_hz = " + std::to_string(rate_hz) +
                           ", expected a finite value > 0");
@@ -295,8 +357,9 @@ AllanResult allan_variance_from_wavelet(const WaveletVariance& wv) {
 }
 
 AllanResult time_deviation(const AllanResult& mod) {
-  if (mod.type != AllanType::modified)
-    throw InvalidArgument("time_deviation: result type is not AllanType::modified");
+  if (mod.type != AllanType::modified && mod.type != AllanType::modified_total)
+    throw InvalidArgument(
+        "time_deviation: result type is not AllanType::modified or AllanType::modified_total");
   AllanResult r = mod;
   for (Eigen::Index i = 0; i < r.tau_s.size(); ++i) {
     const double f = r.tau_s[i] / std::sqrt(3.0);

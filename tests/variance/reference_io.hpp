@@ -3,6 +3,7 @@
 // columns, Stable32 result tables. Independent of the io module on purpose (a second reader).
 #include <zlib.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -89,14 +90,31 @@ struct Stable32Row {
   double min_sigma = 0, sigma = 0, max_sigma = 0;
 };
 
+// 7-column rows (AF Tau # Alpha MinSigma Sigma MaxSigma), or the 4 columns of MTIE and TIE rms
+// tables (AF Tau # value; alpha and bounds 0). n is read as a number: Theo1 tables print it in
+// floating point with 5 significant digits.
 inline std::vector<Stable32Row> read_stable32(const std::filesystem::path& path) {
   std::vector<Stable32Row> rows;
   for (const auto& line : read_lines(path)) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream in(line);
+    std::vector<double> v;
+    for (double d; in >> d;) v.push_back(d);
     Stable32Row r;
-    if (in >> r.af >> r.tau >> r.n >> r.alpha >> r.min_sigma >> r.sigma >> r.max_sigma)
-      rows.push_back(r);
+    if (v.size() == 7) {
+      r.alpha = static_cast<int>(v[3]);
+      r.min_sigma = v[4];
+      r.sigma = v[5];
+      r.max_sigma = v[6];
+    } else if (v.size() == 4) {
+      r.sigma = v[3];
+    } else {
+      continue;
+    }
+    r.af = std::llround(v[0]);
+    r.tau = v[1];
+    r.n = std::llround(v[2]);
+    rows.push_back(r);
   }
   return rows;
 }

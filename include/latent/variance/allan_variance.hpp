@@ -22,7 +22,17 @@ enum class AllanType {
   modified,                  // MVAR (SP 1065 eq. 14); TDEV = τ·MDEV/√3
   hadamard,                  // overlapping Hadamard variance (SP 1065 eq. 18)
   hadamard_non_overlapping,  // plain Hadamard variance (Stable32 "Hadamard")
+  total,                     // Totvar (SP 1065 eq. 25), reflected phase; m ≤ N/2
+  modified_total,            // Mod Totvar (SP 1065 eq. 27); TTOT = τ·MTOT/√3 (time_deviation)
+  hadamard_total,            // Htotvar (SP 1065 eq. 29); overlapping Hadamard at m = 1
+  theo1,                     // Theo1 (SP 1065 eq. 30): even m ≥ 10 on grids, τ = 0.75·m·τ₀
+  mtie,                      // maximum time-interval error [s] over windows of m + 1 phase points
+  tie_rms,                   // rms time-interval error [s] at lag m
 };
+
+// Statistics whose `deviation` is a time error in seconds (phase units), not a deviation of
+// fractional frequency: MTIE and TIE rms. They need phase data.
+bool is_time_error(AllanType t);
 
 enum class TauGridKind {
   octave,      // m = 1, 2, 4, …
@@ -36,8 +46,9 @@ struct TauGrid {
   TauGridKind kind = TauGridKind::octave;
   int per_decade = 10;  // for per_decade
   // Largest m: 0 = Stable32's rule m ≤ N / stop ratio (5 for non-overlapping Allan and Hadamard,
-  // 4 for overlapping Allan, modified and overlapping Hadamard; Riley, "The evolution of
-  // Stable32").
+  // 4 for overlapping Allan, modified, overlapping Hadamard and TIE rms; Riley, "The evolution of
+  // Stable32"; 2 for total, 3 for modified and Hadamard total, 1 for Theo1 and MTIE, as in the
+  // Stable32 tables of ../shared/data/stable32).
   std::int64_t max_m = 0;
   std::vector<std::int64_t> m;  // for explicit_m
 };
@@ -85,7 +96,8 @@ AllanResult allan_variance_phase(std::span<const double> x, double tau0_s,
 // intervals (dev_low/dev_high/edf are 0): call allan_variance for those.
 AllanResult allan_variance_from_wavelet(const WaveletVariance& wv);
 
-// Time deviation TDEV(τ) = τ·MDEV(τ)/√3 from a modified-Allan result (intervals scaled alike).
+// Time deviation TDEV(τ) = τ·MDEV(τ)/√3 from a modified-Allan result, or the time total deviation
+// TTOT(τ) = τ·MTOT(τ)/√3 from a modified-total result (intervals scaled alike).
 AllanResult time_deviation(const AllanResult& modified);
 
 }  // namespace latent::variance

@@ -1,0 +1,182 @@
+#include "variance/total_variance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <vector>
+
+namespace latent::variance::detail {
+namespace {
+
+// The 3m points of s with their linear trend removed by the half-average method (slope from the
+// means of the first and second halves; for odd 3m the middle point belongs to neither), then
+// extended to 9m points by uninverted even reflection: [reverse(d), d, reverse(d)]. Written to
+// e (size 9m) as prefix sums P[0..9m] of the extended sequence, so that any m-point sum is one
+// difference. The subsequence's first value is subtracted first (keeps the sums small; a
+// constant does not change a difference).
+void extended_prefix(std::span<const double> s, std::int64_t m, std::vector<long double>& p) {
+  const std::int64_t n3 = 3 * m;
+  const std::int64_t h = n3 / 2;  // points per half
+  long double s1 = 0, s2 = 0;
+  for (std::int64_t k = 0; k < h; ++k) s1 += s[k];
+  for (std::int64_t k = n3 - h; k < n3; ++k) s2 += s[k];
+  const long double gap = (n3 % 2 == 0) ? h : h + 1;  // distance between the halves' centres
+  const long double slope = (s2 - s1) / static_cast<long double>(h) / gap;
+  const double base = s[0];
+  auto d = [&](std::int64_t k) { return static_cast<long double>(s[k] - base) - slope * k; };
+  p.assign(static_cast<std::size_t>(9 * m + 1), 0.0L);
+  for (std::int64_t j = 0; j < 9 * m; ++j) {
+    const std::int64_t k = j < n3 ? n3 - 1 - j : (j < 2 * n3 ? j - n3 : 3 * n3 - 1 - j);
+    p[j + 1] = p[j] + d(k);
+  }
+}
+
+}  // namespace
+
+double total_variance(std::span<const double> x, std::int64_t m, double tau0, std::int64_t& terms) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  terms = n - 2;
+  if (n < 3 || m < 1 || m > n - 2) {
+    terms = 0;
+    return std::nan("");
+  }
+  auto at = [&](std::int64_t k) {  // x*, inverted reflection about both end points
+    if (k < 0) return 2.0 * x[0] - x[-k];
+    if (k > n - 1) return 2.0 * x[n - 1] - x[2 * (n - 1) - k];
+    return x[k];
+  };
+  long double s = 0;
+  double acc = 0;
+  int blk = 0;
+  for (std::int64_t i = 1; i <= n - 2; ++i) {
+    const double v = at(i - m) - 2.0 * x[i] + at(i + m);
+    acc += v * v;
+    if (++blk == 1024) {
+      s += acc;
+      acc = 0;
+      blk = 0;
+    }
+  }
+  s += acc;
+  const double tau = static_cast<double>(m) * tau0;
+  return static_cast<double>(s / (2.0L * tau * tau * static_cast<long double>(terms)));
+}
+
+double modified_total_variance(std::span<const double> x, std::int64_t m, double tau0,
+                               std::int64_t& terms) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  terms = n - 3 * m + 1;
+  if (m < 1 || terms < 1) {
+    terms = 0;
+    return std::nan("");
+  }
+  std::vector<long double> p;
+  long double total = 0;
+  for (std::int64_t start = 0; start < terms; ++start) {
+    extended_prefix(x.subspan(start, 3 * m), m, p);
+    long double ss = 0;
+    for (std::int64_t j = 0; j < 6 * m; ++j) {
+      // z_j = (1/m) Σ_{k=j}^{j+m−1} (e_{k+2m} − 2e_{k+m} + e_k)
+      const long double z = (p[j + 3 * m] - 3 * p[j + 2 * m] + 3 * p[j + m] - p[j]) / m;
+      ss += z * z;
+    }
+    total += ss / (6 * m);
+  }
+  const double tau = static_cast<double>(m) * tau0;
+  return static_cast<double>(total / (2.0L * tau * tau * static_cast<long double>(terms)));
+}
+
+double hadamard_total_variance(std::span<const double> y, std::int64_t m, double tau0,
+                               std::int64_t& terms) {
+  (void)tau0;  // a variance of fractional frequency: no τ in its normalisation
+  const auto n = static_cast<std::int64_t>(y.size());
+  terms = n - 3 * m + 1;
+  if (m < 1 || terms < 1) {
+    terms = 0;
+    return std::nan("");
+  }
+  if (m == 1) {  // Stable32 prints the overlapping Hadamard variance at AF 1
+    long double s = 0;
+    for (std::int64_t i = 0; i + 2 < n; ++i) {
+      const double v = y[i + 2] - 2.0 * y[i + 1] + y[i];
+      s += v * v;
+    }
+    terms = n - 2;
+    return static_cast<double>(s / (6.0L * static_cast<long double>(terms)));
+  }
+  std::vector<long double> p;
+  long double total = 0;
+  for (std::int64_t start = 0; start < terms; ++start) {
+    extended_prefix(y.subspan(start, 3 * m), m, p);
+    long double ss = 0;
+    for (std::int64_t j = 0; j < 6 * m; ++j) {
+      // m-point means ȳ_j, ȳ_{j+m}, ȳ_{j+2m}: H = ȳ_{j+2m} − 2ȳ_{j+m} + ȳ_j
+      const long double h = (p[j + 3 * m] - 3 * p[j + 2 * m] + 3 * p[j + m] - p[j]) / m;
+      ss += h * h;
+    }
+    total += ss / (6 * m);
+  }
+  return static_cast<double>(total / (6.0L * static_cast<long double>(terms)));
+}
+
+double theo1_variance(std::span<const double> x, std::int64_t m, double tau0, std::int64_t& terms) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  if (m < 2 || m % 2 != 0 || m > n - 1) {
+    terms = 0;
+    return std::nan("");
+  }
+  const std::int64_t half = m / 2;
+  terms = (n - m) * half;
+  long double s = 0;
+  for (std::int64_t i = 0; i < n - m; ++i) {
+    long double row = 0;
+    for (std::int64_t d = 0; d < half; ++d) {
+      const double v = (x[i] - x[i - d + half]) + (x[i + m] - x[i + d + half]);
+      row += v * v / static_cast<double>(half - d);
+    }
+    s += row;
+  }
+  const double tau = static_cast<double>(m) * tau0;
+  return static_cast<double>(s / (0.75L * static_cast<long double>(n - m) * tau * tau));
+}
+
+double mtie(std::span<const double> x, std::int64_t m, std::int64_t& terms) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  terms = n - m;
+  if (m < 1 || terms < 1) {
+    terms = 0;
+    return std::nan("");
+  }
+  // Indices of window maxima (decreasing values) and minima (increasing values).
+  std::deque<std::int64_t> hi, lo;
+  double best = 0;
+  for (std::int64_t k = 0; k < n; ++k) {
+    while (!hi.empty() && x[hi.back()] <= x[k]) hi.pop_back();
+    while (!lo.empty() && x[lo.back()] >= x[k]) lo.pop_back();
+    hi.push_back(k);
+    lo.push_back(k);
+    const std::int64_t first = k - m;  // window [k − m, k]
+    if (first < 0) continue;
+    while (hi.front() < first) hi.pop_front();
+    while (lo.front() < first) lo.pop_front();
+    best = std::max(best, x[hi.front()] - x[lo.front()]);
+  }
+  return best;
+}
+
+double tie_rms(std::span<const double> x, std::int64_t m, std::int64_t& terms) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  terms = n - m;
+  if (m < 1 || terms < 1) {
+    terms = 0;
+    return std::nan("");
+  }
+  long double s = 0;
+  for (std::int64_t i = 0; i + m < n; ++i) {
+    const double v = x[i + m] - x[i];
+    s += v * v;
+  }
+  return std::sqrt(static_cast<double>(s / static_cast<long double>(terms)));
+}
+
+}  // namespace latent::variance::detail
