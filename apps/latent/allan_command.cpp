@@ -1,4 +1,5 @@
 // latent allan FILE: Allan-family deviations per column with EDF-based confidence intervals.
+#include <cctype>
 #include <cmath>
 
 #include <fmt/core.h>
@@ -103,12 +104,58 @@ void print_slopes(const std::string& title, const std::vector<calibrate::SlopeEs
   t.print();
 }
 
+constexpr const char* kTypes =
+    "overlapping, non-overlapping, modified, time, hadamard, non-overlapping-hadamard, total, "
+    "modified-total, time-total, hadamard-total, theo1, mtie or tie-rms";
+
+// The statistic computed; `time` and `time-total` are τ/√3 times the modified (total) deviation.
 variance::AllanType parse_type(const std::string& s) {
-  if (s == "overlapping") return variance::AllanType::overlapping;
-  if (s == "non-overlapping") return variance::AllanType::non_overlapping;
-  if (s == "modified") return variance::AllanType::modified;
-  if (s == "hadamard") return variance::AllanType::hadamard;
-  throw UsageError("--type " + s + ": expected overlapping, non-overlapping, modified or hadamard");
+  using T = variance::AllanType;
+  static const std::pair<const char*, T> names[] = {
+      {"overlapping", T::overlapping},
+      {"non-overlapping", T::non_overlapping},
+      {"modified", T::modified},
+      {"time", T::modified},
+      {"hadamard", T::hadamard},
+      {"non-overlapping-hadamard", T::hadamard_non_overlapping},
+      {"total", T::total},
+      {"modified-total", T::modified_total},
+      {"time-total", T::modified_total},
+      {"hadamard-total", T::hadamard_total},
+      {"theo1", T::theo1},
+      {"mtie", T::mtie},
+      {"tie-rms", T::tie_rms},
+  };
+  for (const auto& [name, t] : names)
+    if (s == name) return t;
+  throw UsageError("--type " + s + ": expected " + kTypes);
+}
+
+bool is_time_form(const std::string& s) { return s == "time" || s == "time-total"; }
+
+// --taus 1,2,5,10: explicit cluster sizes (averaging factors), each an integer ≥ 1.
+variance::TauGrid parse_explicit_taus(const std::string& s) {
+  variance::TauGrid g;
+  g.kind = variance::TauGridKind::explicit_m;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const auto end = std::min(s.find(',', start), s.size());
+    const std::string item = s.substr(start, end - start);
+    long long m = 0;
+    std::size_t used = 0;
+    try {
+      m = std::stoll(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || m < 1)
+      throw UsageError("--taus " + s + ": '" + item +
+                       "' is not a cluster size; expected integers ≥ 1 separated by commas "
+                       "(e.g. 1,2,5,10)");
+    g.m.push_back(m);
+    start = end + 1;
+  }
+  return g;
 }
 
 variance::TauGrid parse_grid(const std::string& s) {
@@ -140,8 +187,11 @@ variance::TauGrid parse_grid(const std::string& s) {
     }
     throw UsageError("--taus " + s + ": N-per-decade takes 1 ≤ N ≤ 1000");
   }
+  if (!s.empty() && (std::isdigit(static_cast<unsigned char>(s[0])) || s.find(',') != s.npos))
+    return parse_explicit_taus(s);
   throw UsageError("--taus " + s +
-                   ": expected octave, decade, all or N-per-decade (e.g. 10-per-decade)");
+                   ": expected octave, decade, all, N-per-decade (e.g. 10-per-decade) or a list "
+                   "of cluster sizes (e.g. 1,2,5,10)");
 }
 
 const char* type_label(variance::AllanType t) {
@@ -156,8 +206,26 @@ const char* type_label(variance::AllanType t) {
       return "overlapping Hadamard";
     case variance::AllanType::hadamard_non_overlapping:
       return "Hadamard";
+    case variance::AllanType::total:
+      return "total";
+    case variance::AllanType::modified_total:
+      return "modified total";
+    case variance::AllanType::hadamard_total:
+      return "Hadamard total";
+    case variance::AllanType::theo1:
+      return "Theo1";
+    case variance::AllanType::mtie:
+      return "MTIE";
+    case variance::AllanType::tie_rms:
+      return "TIE rms";
   }
   return "";
+}
+
+std::string result_label(const AllanArgs& a, variance::AllanType t) {
+  if (a.type == "time") return "time";
+  if (a.type == "time-total") return "time total";
+  return type_label(t);
 }
 
 void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
@@ -165,7 +233,12 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
   opt.type = parse_type(a.type);
   opt.taus = parse_grid(a.taus);
   opt.confidence = a.confidence;
-  opt.intervals = !a.no_ci;
+  // Theo1, MTIE, TIE rms, modified and Hadamard total: no interval yet (docs/variance.md).
+  opt.intervals = !a.no_ci && variance::has_intervals(opt.type);
+  if (variance::is_time_error(opt.type) && a.data != "phase")
+    throw UsageError("--type " + a.type +
+                     " is a time-interval error of phase data: give --data phase (phase in "
+                     "seconds); integrating rate data first would drop its mean frequency");
   if (a.noise_alpha != 99) opt.noise_alpha = a.noise_alpha;
   if (!a.slopes.empty() && a.slopes != "auto") {
     try {
@@ -186,11 +259,12 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
     } else {
       results.push_back(variance::allan_variance(s.samples, s.rate_hz, opt));
     }
+    if (is_time_form(a.type)) results.back() = variance::time_deviation(results.back());
     // No cluster size fits the series: an empty table with exit 0 would read as success.
     if (results.back().m.empty())
       throw InvalidArgument(
           fmt::format("{}: column '{}' has {} sample(s): too short for one {} cluster{}", in.path,
-                      s.name, s.size(), type_label(opt.type),
+                      s.name, s.size(), result_label(a, opt.type),
                       results.back().message.empty() ? "" : " (" + results.back().message + ")"));
   }
   nlohmann::json j;
@@ -272,10 +346,11 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
     for (std::size_t c = 0; c < results.size(); ++c) {
       const auto& r = results[c];
       const std::string u = unit_or(f.series[c].unit);
-      fmt::print("{} deviation of '{}' ({} samples at {} Hz){}\n", type_label(r.type),
-                 f.series[c].name, f.series[c].size(), num(r.rate_hz, 8),
+      fmt::print("{}{} of '{}' ({} samples at {} Hz){}\n", result_label(a, r.type),
+                 variance::is_time_error(r.type) ? "" : " deviation", f.series[c].name,
+                 f.series[c].size(), num(r.rate_hz, 8),
                  opt.intervals
-                     ? fmt::format(", {} % intervals (Greenhall EDF)", num(100 * a.confidence, 4))
+                     ? fmt::format(", {} % intervals (EDF, χ²)", num(100 * a.confidence, 4))
                      : "");
       if (r.status != Status::ok) fmt::print("  status: {}: {}\n", to_string(r.status), r.message);
       std::vector<std::string> head = {"m", "tau [s]", "terms", "dev [" + u + "]"};
@@ -327,9 +402,14 @@ void register_allan_command(CLI::App& app) {
   auto a = std::make_shared<AllanArgs>();
   auto out = std::make_shared<OutputArgs>();
   add_input_args(*cmd, *in);
-  cmd->add_option("--type", a->type, "overlapping | non-overlapping | modified | hadamard")
+  cmd->add_option("--type", a->type,
+                  "overlapping | non-overlapping | modified | time | hadamard | "
+                  "non-overlapping-hadamard | total | modified-total | time-total | "
+                  "hadamard-total | theo1 | mtie | tie-rms (mtie, tie-rms: --data phase; their "
+                  "deviation column is in seconds)")
       ->capture_default_str();
-  cmd->add_option("--taus", a->taus, "Cluster sizes: octave | decade | all | N-per-decade")
+  cmd->add_option("--taus", a->taus,
+                  "Cluster sizes: octave | decade | all | N-per-decade | a list such as 1,2,5,10")
       ->capture_default_str();
   add_confidence_option(*cmd, a->confidence);
   cmd->add_option("--noise-alpha", a->noise_alpha,

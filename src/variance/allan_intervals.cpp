@@ -86,7 +86,7 @@ double total_edf(int alpha, std::int64_t m, std::int64_t n_phase) {
 
 }  // namespace
 
-bool has_intervals(AllanType t) {
+bool intervals_defined(AllanType t) {
   switch (t) {
     case AllanType::modified_total:
     case AllanType::hadamard_total:
@@ -205,7 +205,7 @@ void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<c
   std::span<const double> data = phase_input ? x : y;
   const double p_hi = 0.5 * (1.0 + opt.confidence);
   const double p_lo = 0.5 * (1.0 - opt.confidence);
-  if (!has_intervals(r.type)) return;
+  if (!intervals_defined(r.type)) return;
   for (std::size_t i = 0; i < r.m.size(); ++i) {
     const std::int64_t m = r.m[i];
     const int alpha =

@@ -22,7 +22,7 @@ int identify_noise(std::span<const double> data, bool phase, std::int64_t m, All
 // EDF of statistic t at averaging factor m of n phase points for power-law noise α (0: none).
 double equivalent_dof(AllanType t, int alpha, std::int64_t m, std::int64_t n);
 // Whether t gets intervals at all (Theo1, MTIE and TIE rms do not).
-bool has_intervals(AllanType t);
+bool intervals_defined(AllanType t);
 
 void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<const double> y,
                           bool phase_input, const AllanOptions& opt);

@@ -282,6 +282,7 @@ std::vector<std::int64_t> cluster_sizes(std::int64_t n_samples, AllanType type,
 }
 
 bool is_time_error(AllanType t) { return t == AllanType::mtie || t == AllanType::tie_rms; }
+bool has_intervals(AllanType t) { return detail::intervals_defined(t); }
 
 AllanResult allan_variance(std::span<const double> y, double rate_hz, const AllanOptions& opt) {
   check_series(y, "allan_variance", "y", 2);

@@ -334,6 +334,13 @@ TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
       {"17", "wv {w.csv} --rate abc", 1, "'abc' is not a number"},
       {"17", "fit {w.csv} --rate 1 --model WN --confidence abc", 1, "'abc' is not a number"},
       {"17", "allan {w.csv} --rate 1 --taus 1000000-per-decade", 1, "1 ≤ N ≤ 1000"},
+      // Issue 16: frequency-stability statistics.
+      {"16", "allan {w.csv} --rate 1 --type mtie -o {new.json}", 1, "give --data phase"},
+      {"16", "allan {w.csv} --rate 1 --taus 1,x,4 -o {new.json}", 1, "'x' is not a cluster size"},
+      {"16", "allan {w.csv} --rate 1 --taus 1,0 -o {new.json}", 1, "'0' is not a cluster size"},
+      {"16", "allan {w.csv} --rate 1 --type totl", 1, "expected overlapping, non-overlapping"},
+      {"16", "allan {w.csv} --rate 1 --data phase --type theo1 --taus 11 -o {new.json}", 2,
+       "expected an even averaging factor"},
       {"17", "wv {w.csv} --rate 1 --levels 0", 1, "expected an integer in [1, 62]"},
       {"17", "fit {w.csv} --rate 1 --model WN --bootstrap-replicates 5", 1,
        "expected an integer in [10, 100000]"},

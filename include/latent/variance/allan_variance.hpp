@@ -33,6 +33,9 @@ enum class AllanType {
 // Statistics whose `deviation` is a time error in seconds (phase units), not a deviation of
 // fractional frequency: MTIE and TIE rms. They need phase data.
 bool is_time_error(AllanType t);
+// Whether allan_variance computes intervals for t (not yet for modified and Hadamard total,
+// Theo1, MTIE and TIE rms).
+bool has_intervals(AllanType t);
 
 enum class TauGridKind {
   octave,      // m = 1, 2, 4, …
