@@ -23,8 +23,11 @@ if(LATENT_SANITIZE)
 endif()
 
 if(LATENT_BUILD_FUZZ)
-  # Coverage instrumentation for the library code the fuzzers exercise.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  # Coverage instrumentation for the library code the fuzzers exercise. The same objects serve the
+  # test suite's sanitizer run (scripts/test.sh): fuzzer-no-link only adds coverage callbacks, which
+  # the ASan runtime provides outside libFuzzer. A UBSan report aborts, in the fuzzers and the tests.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # same reason as above
 endif()

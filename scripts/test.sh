@@ -1,25 +1,26 @@
 #!/usr/bin/env bash
 # The project's test command (README "Run the tests"; .ci/run calls exactly this).
 #  1. formatting check (clang-format, fails on any diff)
-#  2. libFuzzer targets (clang), each run for a bounded time
-#  3. ASan + UBSan build, test suite without the `slow` (Monte Carlo) and `reference` (real data, whole
-#     calibrations of 10⁶-sample recordings: 140 s of test time under ASan) labels
-#  4. Release build with -Werror, whole test suite (tests labelled `reference` skip without ../shared/data)
+#  2. one clang build with ASan + UBSan (aborting on any report) and libFuzzer coverage: the libFuzzer
+#     targets, each run for a bounded time, then the test suite from the same objects without the
+#     `slow` (Monte Carlo) and `reference` (real data, whole calibrations of 10⁶-sample recordings)
+#     labels. One library build serves both (it was two, a third of CI's time).
+#  3. Release build with -Werror, whole test suite (tests labelled `reference` skip without ../shared/data)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 FUZZ_SECONDS=${LATENT_FUZZ_SECONDS:-45}
 
-echo "== 1/4 clang-format check"
+echo "== 1/3 clang-format check"
 mapfile -t sources < <(git ls-files '*.cpp' '*.hpp')
 if [ ${#sources[@]} -gt 0 ]; then
   clang-format --dry-run -Werror "${sources[@]}"
 fi
 echo "formatting ok (${#sources[@]} files)"
 
-echo "== 2/4 fuzz targets (${FUZZ_SECONDS} s each)"
+echo "== 2/3 clang ASan+UBSan build: fuzz targets (${FUZZ_SECONDS} s each), then the tests"
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz --target fuzzers
+cmake --build --preset fuzz
 # Each libFuzzer target is single-threaded: run FUZZ_JOBS of them at a time (one per core), each for
 # the full FUZZ_SECONDS; their output is printed in order once all have finished.
 FUZZ_JOBS=${LATENT_FUZZ_JOBS:-$(nproc)}
@@ -60,12 +61,10 @@ done
 rm -rf "$fuzz_logs"
 if [ "$fuzz_failed" -ne 0 ]; then exit 1; fi
 
-echo "== 3/4 ASan+UBSan build and tests"
-cmake --preset asan >/dev/null
-cmake --build --preset asan
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan
+echo "== 2/3 ASan+UBSan tests (same build)"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset fuzz
 
-echo "== 4/4 Release build and tests (last, so that its summary closes the log)"
+echo "== 3/3 Release build and tests (last, so that its summary closes the log)"
 cmake --preset release >/dev/null
 cmake --build --preset release
 ctest --preset release
