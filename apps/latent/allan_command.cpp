@@ -1,6 +1,7 @@
 // latent allan FILE: Allan-family deviations per column with EDF-based confidence intervals.
 #include <cctype>
 #include <cmath>
+#include <optional>
 
 #include <fmt/core.h>
 
@@ -10,6 +11,7 @@
 #include "latent/calibrate/allan_slope.hpp"
 #include "latent/core/error.hpp"
 #include "latent/variance/allan_variance.hpp"
+#include "latent/variance/frequency_data.hpp"
 #include "slope_json.hpp"
 #include "text_table.hpp"
 
@@ -23,9 +25,44 @@ struct AllanArgs {
   int noise_alpha = 99;  // 99 = identify per τ
   bool no_ci = false;
   std::string data = "rate";
-  std::string slopes;      // --slopes "WN:1-14,RW:18-22" | auto
-  bool pool_axes = false;  // --pool-axes: one estimate over every column
+  std::string slopes;        // --slopes "WN:1-14,RW:18-22" | auto
+  bool pool_axes = false;    // --pool-axes: one estimate over every column
+  std::string convert_to;    // --convert-to phase|frequency (before the statistic)
+  std::int64_t average = 1;  // --average K
+  std::string remove_drift;  // --remove-drift linear|quadratic|log
 };
+
+// One column after the preparation steps (conversion, averaging, drift removal), in that order.
+struct Prepared {
+  std::vector<double> values;
+  double rate_hz = 1;
+  bool phase = false;
+  std::optional<variance::DriftFit> drift;
+};
+
+Prepared prepare(const Series& s, const AllanArgs& a) {
+  Prepared p;
+  p.phase = a.data == "phase";
+  p.rate_hz = s.rate_hz;
+  const double tau0 = 1.0 / s.rate_hz;
+  if (a.convert_to == "phase" && !p.phase) {
+    p.values = variance::frequency_to_phase(s.samples, tau0);
+    p.phase = true;
+  } else if (a.convert_to == "frequency" && p.phase) {
+    p.values = variance::phase_to_frequency(s.samples, tau0);
+    p.phase = false;
+  } else {
+    p.values.assign(s.samples.begin(), s.samples.end());
+  }
+  if (a.average > 1) {
+    p.values = variance::average_by(p.values, a.average, p.phase);
+    p.rate_hz /= static_cast<double>(a.average);
+  }
+  if (!a.remove_drift.empty())
+    p.drift = variance::remove_drift(p.values, 1.0 / p.rate_hz,
+                                     variance::parse_drift_model(a.remove_drift));
+  return p;
+}
 
 // The Allan-slope part of a run (--slopes): per column, and pooled over the columns.
 struct SlopeResults {
@@ -235,10 +272,19 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
   opt.confidence = a.confidence;
   // Theo1, MTIE, TIE rms, modified and Hadamard total: no interval yet (docs/variance.md).
   opt.intervals = !a.no_ci && variance::has_intervals(opt.type);
-  if (variance::is_time_error(opt.type) && a.data != "phase")
+  const bool phase_after = a.convert_to.empty() ? a.data == "phase" : a.convert_to == "phase";
+  if (variance::is_time_error(opt.type) && !phase_after)
     throw UsageError("--type " + a.type +
                      " is a time-interval error of phase data: give --data phase (phase in "
-                     "seconds); integrating rate data first would drop its mean frequency");
+                     "seconds), or --convert-to phase to integrate rate data with its mean "
+                     "frequency kept");
+  if (!a.remove_drift.empty()) {
+    try {
+      (void)variance::parse_drift_model(a.remove_drift);
+    } catch (const InvalidArgument& e) {
+      throw UsageError(std::string("--remove-drift: ") + e.what());
+    }
+  }
   if (a.noise_alpha != 99) opt.noise_alpha = a.noise_alpha;
   if (!a.slopes.empty() && a.slopes != "auto") {
     try {
@@ -253,11 +299,18 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
   if (!begin_run(out, {}, {in.path})) return;
   const io::SeriesFile f = load_input(in);
   std::vector<variance::AllanResult> results;
+  std::vector<Prepared> prepared;
   for (const auto& s : f.series) {
-    if (a.data == "phase") {
-      results.push_back(variance::allan_variance_phase(s.samples, 1.0 / s.rate_hz, opt));
+    try {
+      prepared.push_back(prepare(s, a));
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(fmt::format("{}: column '{}': {}", in.path, s.name, e.what()));
+    }
+    const Prepared& p = prepared.back();
+    if (p.phase) {
+      results.push_back(variance::allan_variance_phase(p.values, 1.0 / p.rate_hz, opt));
     } else {
-      results.push_back(variance::allan_variance(s.samples, s.rate_hz, opt));
+      results.push_back(variance::allan_variance(p.values, p.rate_hz, opt));
     }
     if (is_time_form(a.type)) results.back() = variance::time_deviation(results.back());
     // No cluster size fits the series: an empty table with exit 0 would read as success.
@@ -273,10 +326,19 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
   j["taus"] = a.taus;
   j["confidence"] = a.confidence;
   j["data"] = a.data;
+  if (!a.convert_to.empty()) j["convert_to"] = a.convert_to;
+  if (a.average > 1) j["average"] = a.average;
   for (std::size_t c = 0; c < results.size(); ++c) {
     const auto& r = results[c];
     nlohmann::json jc;
     jc["column"] = f.series[c].name;
+    if (const auto& d = prepared[c].drift) {
+      nlohmann::json jd;
+      jd["model"] = variance::to_string(d->model);
+      for (std::size_t k = 0; k < d->names.size(); ++k) jd[d->names[k]] = d->coefficients[k];
+      jd["residual_rms"] = d->residual_rms;
+      jc["drift_removed"] = jd;
+    }
     jc["unit"] = f.series[c].unit;
     jc["rate_hz"] = r.rate_hz;
     jc["status"] = std::string(to_string(r.status));
@@ -348,11 +410,18 @@ void run(const InputArgs& in, const AllanArgs& a, const OutputArgs& out) {
       const std::string u = unit_or(f.series[c].unit);
       fmt::print("{}{} of '{}' ({} samples at {} Hz){}\n", result_label(a, r.type),
                  variance::is_time_error(r.type) ? "" : " deviation", f.series[c].name,
-                 f.series[c].size(), num(r.rate_hz, 8),
+                 prepared[c].values.size(), num(r.rate_hz, 8),
                  opt.intervals
                      ? fmt::format(", {} % intervals (EDF, χ²)", num(100 * a.confidence, 4))
                      : "");
       if (r.status != Status::ok) fmt::print("  status: {}: {}\n", to_string(r.status), r.message);
+      if (const auto& d = prepared[c].drift) {
+        std::string terms;
+        for (std::size_t k = 0; k < d->names.size(); ++k)
+          terms += fmt::format("{}{} = {}", k ? ", " : "", d->names[k], num(d->coefficients[k]));
+        fmt::print("  {} drift removed ({}; t in s), residual rms {}\n", to_string(d->model), terms,
+                   num(d->residual_rms));
+      }
       std::vector<std::string> head = {"m", "tau [s]", "terms", "dev [" + u + "]"};
       if (opt.intervals) {
         head.insert(head.end(), {"low", "high", "edf", "alpha"});
@@ -422,6 +491,17 @@ void register_allan_command(CLI::App& app) {
   cmd->add_option("--slopes", a->slopes,
                   "Allan-slope estimates (MATHS 3.4) on scale ranges, e.g. \"WN:1-14,RW:18-22\" "
                   "(terms QN, WN, BI, RW, DR; 1-based scale indices), or auto");
+  cmd->add_option("--convert-to", a->convert_to,
+                  "Convert before the statistic: phase (x = Σ y·τ₀, mean frequency kept) | "
+                  "frequency (y = Δx/τ₀)")
+      ->check(CLI::IsMember({"phase", "frequency"}));
+  cmd->add_option("--average", a->average,
+                  "Averaging factor K: phase keeps every K-th point, frequency takes means of K "
+                  "(τ₀ becomes K·τ₀)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+  cmd->add_option("--remove-drift", a->remove_drift,
+                  "Remove a least-squares drift first: linear | quadratic | log (a·ln(bt+1)+c); "
+                  "on phase data quadratic removes a linear frequency drift");
   cmd->add_flag("--pool-axes", a->pool_axes,
                 "With --slopes: one estimate over every column (geometric mean over columns and "
                 "scales)");

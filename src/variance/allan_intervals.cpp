@@ -12,34 +12,50 @@
 namespace latent::variance::detail {
 namespace {
 
-double lag1_autocorrelation(const std::vector<double>& z) {
-  const auto n = z.size();
+// Lag-1 autocorrelation of the d-th difference w_k = Σ_j (−1)^{d−j} C(d, j) z_{k+j} of the series
+// z_0..z_{n−1} given by `z(k)`, without storing either (two passes: mean, then the sums).
+template <class Z>
+double lag1_of_difference(const Z& z, std::int64_t n, int d) {
+  double c[4] = {1, 0, 0, 0};  // coefficients of (E − 1)^d
+  for (int k = 0; k < d; ++k) {
+    for (int j = k + 1; j > 0; --j) c[j] = c[j - 1] - c[j];
+    c[0] = -c[0];
+  }
+  const std::int64_t nw = n - d;
+  auto w = [&](std::int64_t k) {
+    double s = 0;
+    for (int j = 0; j <= d; ++j) s += c[j] * z(k + j);
+    return s;
+  };
   double mean = 0;
-  for (double v : z) mean += v;
-  mean /= static_cast<double>(n);
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a = z[i] - mean;
+  for (std::int64_t k = 0; k < nw; ++k) mean += w(k);
+  mean /= static_cast<double>(nw);
+  double num = 0, den = 0, prev = w(0) - mean;
+  den = prev * prev;
+  for (std::int64_t k = 1; k < nw; ++k) {
+    const double a = w(k) - mean;
     den += a * a;
-    if (i + 1 < n) num += a * (z[i + 1] - mean);
+    num += prev * a;
+    prev = a;
   }
   return den > 0 ? num / den : 0.0;
 }
 
-// Series the noise identification works on at averaging factor m: phase decimated by m, or
-// frequency averaged over disjoint clusters of m. Stable32 uses the same identification for every
-// variance type (its MDEV/TDEV tables print the OADEV α), and so do we.
-std::vector<double> prepare(std::span<const double> data, bool phase, std::int64_t m) {
+// Series the noise identification works on at averaging factor m, from the phase x (given, or
+// x = [0, cumsum(y − ȳ)]·τ₀ of frequency data): phase decimated by m, or the frequency averaged
+// over disjoint clusters of m, which are the m-lag differences of x (scaled by 1/(mτ₀) and shifted
+// by ȳ, neither of which changes an autocorrelation or a variance ratio). O(N/m), never O(N) per τ.
+// Stable32 uses the same identification for every variance type (its MDEV/TDEV tables print the
+// OADEV α), and so do we.
+std::vector<double> prepare(std::span<const double> x, bool phase, std::int64_t m) {
   std::vector<double> z;
-  const auto n = static_cast<std::int64_t>(data.size());
+  const auto n = static_cast<std::int64_t>(x.size());
   if (phase) {
-    for (std::int64_t i = 0; i < n; i += m) z.push_back(data[i]);
+    z.reserve(static_cast<std::size_t>((n + m - 1) / m));
+    for (std::int64_t i = 0; i < n; i += m) z.push_back(x[i]);
   } else {
-    for (std::int64_t i = 0; i + m <= n; i += m) {
-      double s = 0;
-      for (std::int64_t k = 0; k < m; ++k) s += data[i + k];
-      z.push_back(s / static_cast<double>(m));
-    }
+    z.reserve(static_cast<std::size_t>((n - 1) / m));
+    for (std::int64_t i = 0; i + m < n; i += m) z.push_back(x[i + m] - x[i]);
   }
   return z;
 }
@@ -134,47 +150,38 @@ double equivalent_dof(AllanType t, int alpha, std::int64_t m, std::int64_t n) {
   return 0.0;
 }
 
-int identify_noise(std::span<const double> data, bool phase, std::int64_t m, AllanType type,
-                   double /*tau0*/) {
-  std::vector<double> z = prepare(data, phase, m);
+int identify_noise(std::span<const double> x, bool phase, std::int64_t m, AllanType type) {
+  const auto n_x = static_cast<std::int64_t>(x.size());
+  // The series prepare() would store, read in place: phase decimated by m, or frequency cluster
+  // means as m-lag differences of x.
+  const std::int64_t n_z = phase ? (n_x + m - 1) / m : (n_x - 1) / m;
+  auto z_phase = [&](std::int64_t k) { return x[k * m]; };
+  auto z_freq = [&](std::int64_t k) { return x[(k + 1) * m] - x[k * m]; };
   const int dmax = (type == AllanType::hadamard || type == AllanType::hadamard_non_overlapping ||
                     type == AllanType::hadamard_total)
                        ? 3
                        : 2;
-  if (z.size() >= 30) {
+  if (n_z >= 30) {
     for (int d = 0;; ++d) {
-      const double r1 = lag1_autocorrelation(z);
+      const double r1 =
+          phase ? lag1_of_difference(z_phase, n_z, d) : lag1_of_difference(z_freq, n_z, d);
       const double delta = r1 / (1.0 + r1);
       if (delta < 0.25 || d >= dmax) {
         const double p = -2.0 * (delta + d);
         int alpha = static_cast<int>(std::lround(p)) + (phase ? 2 : 0);
         return std::clamp(alpha, -2, 2);
       }
-      for (std::size_t i = 0; i + 1 < z.size(); ++i) z[i] = z[i + 1] - z[i];
-      z.pop_back();
     }
   }
-  // Few points: B1 ratio on frequency cluster means.
-  std::vector<double> f;
-  if (phase) {
-    const auto n = static_cast<std::int64_t>(data.size());
-    for (std::int64_t i = 0; i + m < n; i += m) f.push_back(data[i + m] - data[i]);
-  } else {
-    f = prepare(data, false, m);
-  }
+  // Few points: B1 ratio on frequency cluster means (the m-lag differences of x, for phase and
+  // frequency data alike).
+  const std::vector<double> f = prepare(x, false, m);
   if (f.size() < 3) return 0;
   const int a = b1_noise(f);
   if (a < 1) return a;
   // B1 cannot tell white/flicker PM from each other (same μ) and is noisy with few points: decide
   // between white FM, flicker PM and white PM by R(n) = MVAR/AVAR (Stable32's second ratio), with
   // theory 1/2, 3.37/(1.038 + 3 ln(π m)) (f_h = 1/(2τ₀)) and 1/m, split at geometric means.
-  std::vector<double> x;
-  if (phase) {
-    x.assign(data.begin(), data.end());
-  } else {
-    x.resize(data.size() + 1, 0.0);
-    for (std::size_t i = 0; i < data.size(); ++i) x[i + 1] = x[i] + data[i];
-  }
   const auto n = static_cast<std::int64_t>(x.size());
   if (n < 3 * m + 1) return a;
   auto d2 = [&](std::int64_t i) { return x[i + 2 * m] - 2.0 * x[i + m] + x[i]; };
@@ -198,18 +205,16 @@ int identify_noise(std::span<const double> data, bool phase, std::int64_t m, All
   return 2;
 }
 
-void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<const double> y,
-                          bool phase_input, const AllanOptions& opt) {
+void fill_allan_intervals(AllanResult& r, std::span<const double> x, bool phase_input,
+                          const AllanOptions& opt) {
   const auto n_phase = static_cast<std::int64_t>(x.size());
-  const double tau0 = 1.0 / r.rate_hz;
-  std::span<const double> data = phase_input ? x : y;
   const double p_hi = 0.5 * (1.0 + opt.confidence);
   const double p_lo = 0.5 * (1.0 - opt.confidence);
   if (!intervals_defined(r.type)) return;
   for (std::size_t i = 0; i < r.m.size(); ++i) {
     const std::int64_t m = r.m[i];
     const int alpha =
-        opt.noise_alpha ? *opt.noise_alpha : identify_noise(data, phase_input, m, r.type, tau0);
+        opt.noise_alpha ? *opt.noise_alpha : identify_noise(x, phase_input, m, r.type);
     r.alpha[i] = alpha;
     const double edf = equivalent_dof(r.type, alpha, m, n_phase);
     const double dev = r.deviation[i];

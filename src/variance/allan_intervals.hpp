@@ -16,15 +16,15 @@ double greenhall_edf(int alpha, int d, std::int64_t m, std::int64_t F, std::int6
 
 // Power-law exponent α ∈ {−2..2} at averaging factor m by the lag-1 autocorrelation method;
 // the B1/R(n) ratio method when fewer than 30 averaged points remain. `phase` says what `data` is.
-int identify_noise(std::span<const double> data, bool phase, std::int64_t m, AllanType type,
-                   double tau0);
+// x: the phase (given, or [0, cumsum(y − ȳ)]·τ₀ of frequency data y); phase: which was given.
+int identify_noise(std::span<const double> x, bool phase, std::int64_t m, AllanType type);
 
 // EDF of statistic t at averaging factor m of n phase points for power-law noise α (0: none).
 double equivalent_dof(AllanType t, int alpha, std::int64_t m, std::int64_t n);
 // Whether t gets intervals at all (Theo1, MTIE and TIE rms do not).
 bool intervals_defined(AllanType t);
 
-void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<const double> y,
-                          bool phase_input, const AllanOptions& opt);
+void fill_allan_intervals(AllanResult& r, std::span<const double> x, bool phase_input,
+                          const AllanOptions& opt);
 
 }  // namespace latent::variance::detail

@@ -221,7 +221,7 @@ AllanResult compute(std::span<const double> x_phase, std::span<const double> y_f
     }
     r.deviation[i] = std::sqrt(r.variance[i]);
   }
-  if (opt.intervals) detail::fill_allan_intervals(r, x_phase, y_freq, phase_input, opt);
+  if (opt.intervals) detail::fill_allan_intervals(r, x_phase, phase_input, opt);
   return r;
 }
 
@@ -302,13 +302,23 @@ AllanResult allan_variance(std::span<const double> y, double rate_hz, const Alla
   const bool need_x = !(opt.type == AllanType::overlapping &&
                         opt.taus.kind == TauGridKind::octave && !opt.intervals);
   if (need_x) {
+    // The running sum is anchored in long double once per block of 256 samples and kept in
+    // double inside a block: a long-double add and multiply per sample cost more than the rest
+    // of the pass, and the block sums keep the accuracy (≤ 256 ulp of a block's partial sum).
     const double mean = detail::accurate_mean(y);
-    x.resize(y.size() + 1);
-    long double acc = 0;
-    x[0] = 0;
-    for (std::size_t i = 0; i < y.size(); ++i) {
-      acc += static_cast<long double>(y[i]) - mean;
-      x[i + 1] = static_cast<double>(acc * tau0);
+    x.reserve(y.size() + 1);  // written once, not zero-filled first
+    x.push_back(0.0);
+    long double anchor = 0;
+    constexpr std::size_t kBlock = 256;
+    for (std::size_t c = 0; c < y.size(); c += kBlock) {
+      const std::size_t e = std::min(y.size(), c + kBlock);
+      const double base = static_cast<double>(anchor * tau0);
+      double part = 0;
+      for (std::size_t i = c; i < e; ++i) {
+        part += y[i] - mean;
+        x.push_back(base + part * tau0);
+      }
+      anchor += part;
     }
   } else {
     x.resize(0);

@@ -163,5 +163,47 @@ TEST_F(Cli, TimeColumnInfersRate) {
   EXPECT_EQ(j["columns"][0]["unit"], "rad/s");
 }
 
+// Issue 16: the frequency-stability statistics and data preparation through the command line.
+TEST_F(Cli, AllanFrequencyStabilityTypesAndPreparation) {
+  // A frequency offset of 1e-6 plus a linear frequency drift 1e-9 /s, sampled at 1 Hz.
+  {
+    std::ofstream f(dir / "y.csv");
+    f << "y\n";
+    for (int i = 0; i < 1000; ++i) f << 1e-6 + 1e-9 * i << "\n";
+  }
+  // MTIE of the integrated frequency keeps the offset: over a window of m + 1 phase points the
+  // excursion is the frequency sum over m samples, at most (1e-6 + 1e-9·999)·m…; at m = 1 it is
+  // the largest y, 1e-6 + 999e-9.
+  auto r =
+      run_cli("allan " + q("y.csv") + " --rate 1 --convert-to phase --type mtie --taus 1,10 --json",
+              dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["columns"][0]["deviation"][0].get<double>(), 1e-6 + 999e-9, 1e-15);
+  EXPECT_EQ(j["convert_to"], "phase");
+  // Removing the linear drift leaves nothing: every deviation ≈ 0, and the drift is reported.
+  r = run_cli("allan " + q("y.csv") + " --rate 1 --remove-drift linear --type total --json",
+              dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["columns"][0]["drift_removed"]["b"].get<double>(), 1e-9, 1e-18);
+  EXPECT_NEAR(j["columns"][0]["drift_removed"]["a"].get<double>(), 1e-6, 1e-15);
+  for (const auto& d : j["columns"][0]["deviation"]) EXPECT_LT(d.get<double>(), 1e-15);
+  // Time total = τ/√3 · modified total; averaging by 5 multiplies τ₀ by 5.
+  r = run_cli("allan " + q("y.csv") + " --rate 1 --type modified-total --taus 2 --json",
+              dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double mtot = nlohmann::json::parse(r.out)["columns"][0]["deviation"][0].get<double>();
+  r = run_cli("allan " + q("y.csv") + " --rate 1 --type time-total --taus 2 --json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["columns"][0]["deviation"][0].get<double>(),
+              2.0 / std::sqrt(3.0) * mtot, 1e-12 * mtot);
+  r = run_cli("allan " + q("y.csv") + " --rate 1 --average 5 --taus 1 --json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["columns"][0]["tau_s"][0].get<double>(), 5.0);
+  EXPECT_EQ(j["average"], 5);
+}
+
 }  // namespace
 }  // namespace latent::testing
