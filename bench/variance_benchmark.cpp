@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <utility>
 #include <vector>
 
 #include "latent/core/random.hpp"
@@ -32,6 +34,58 @@ double median_seconds(F&& f, int reps) {
 }
 
 volatile double sink = 0;
+
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Median wall and median process CPU time of f (all threads).
+template <class F>
+std::pair<double, double> median_wall_cpu(F&& f, int reps) {
+  std::vector<double> w, c;
+  for (int r = 0; r < reps; ++r) {
+    const auto a = std::chrono::steady_clock::now();
+    const double c0 = cpu_now();
+    f();
+    c.push_back(cpu_now() - c0);
+    w.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(w.begin(), w.end());
+  std::sort(c.begin(), c.end());
+  return {w[w.size() / 2], c[c.size() / 2]};
+}
+
+// Issue 16: what the intervals of `latent allan` cost next to the deviation they serve (octave
+// overlapping AV of rate data, WN + RW so that the identification differences at large m):
+// c = deviation only, e = with intervals and α identified per τ, f = with intervals at a given α
+// (the EDF and χ² part alone). (e − c)/c is the identification + EDF cost per unit of deviation.
+void run_intervals(long n) {
+  std::vector<double> x(static_cast<std::size_t>(n)), rw(static_cast<std::size_t>(n));
+  latent::Rng rng(2);
+  rng.fill_normal(x);
+  rng.fill_normal(rw);
+  double acc = 0;
+  for (long i = 0; i < n; ++i) {
+    acc += 1e-3 * rw[i];
+    x[i] += acc;
+  }
+  const int reps = n >= 100000000 ? 3 : 5;
+  latent::variance::AllanOptions none, ident, given;
+  none.intervals = false;
+  given.noise_alpha = 0;
+  const auto c = median_wall_cpu(
+      [&] { sink = latent::variance::allan_variance(x, 1.0, none).variance[0]; }, reps);
+  const auto e = median_wall_cpu(
+      [&] { sink = latent::variance::allan_variance(x, 1.0, ident).dev_low[0]; }, reps);
+  const auto f = median_wall_cpu(
+      [&] { sink = latent::variance::allan_variance(x, 1.0, given).dev_low[0]; }, reps);
+  std::printf("%10.0e %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %8.2f %8.2f\n", static_cast<double>(n),
+              c.first, e.first, f.first, c.second, e.second, f.second,
+              (e.first - c.first) / c.first, (e.second - c.second) / c.second);
+  std::fflush(stdout);
+}
 
 // The baseline: the fastest plain read of x we can write. 16 independent accumulators (a single
 // one is bound by the add latency, 1.33× slower at N = 2e7: issue 10), an inner loop the compiler
@@ -128,6 +182,23 @@ int main(int argc, char** argv) {
     const pid_t pid = fork();
     if (pid == 0) {
       run(n);
+      std::_Exit(0);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+  }
+  std::printf(
+      "\n# Allan intervals (issue 16), octave overlapping AV of WN + RW rate data, median wall "
+      "and\n"
+      "# CPU [s]: c = deviation only, e = with intervals and identified α, f = intervals at a\n"
+      "# given α; (e−c)/c = identification + EDF cost per unit of deviation (target < 1)\n");
+  std::printf("%10s %9s %9s %9s %9s %9s %9s %8s %8s\n", "N", "c:wall", "e:wall", "f:wall", "c:cpu",
+              "e:cpu", "f:cpu", "(e-c)/c", "cpu");
+  std::fflush(stdout);
+  for (long n : ns) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      run_intervals(n);
       std::_Exit(0);
     }
     int status = 0;

@@ -7,13 +7,17 @@
 #include <vector>
 
 #include "latent/core/distributions.hpp"
+#include "latent/core/large_buffer.hpp"
 #include "variance/allan_intervals.hpp"
+#include "variance/haar_pyramid.hpp"
 
 namespace latent::variance::detail {
 namespace {
 
 // Lag-1 autocorrelation of the d-th difference w_k = Σ_j (−1)^{d−j} C(d, j) z_{k+j} of the series
-// z_0..z_{n−1} given by `z(k)`, without storing either (two passes: mean, then the sums).
+// z_0..z_{n−1} given by `z(k)`, without storing either, in one pass: the sums of a_k = w_k − w_0
+// (the shift keeps the sums small; it changes no autocorrelation), then the mean removed
+// algebraically, Σ(a_k − ā)(a_{k+1} − ā) = Σa_k a_{k+1} − ā(2S − a_0 − a_{n−1}) + (n − 1)ā².
 template <class Z>
 double lag1_of_difference(const Z& z, std::int64_t n, int d) {
   double c[4] = {1, 0, 0, 0};  // coefficients of (E − 1)^d
@@ -27,17 +31,31 @@ double lag1_of_difference(const Z& z, std::int64_t n, int d) {
     for (int j = 0; j <= d; ++j) s += c[j] * z(k + j);
     return s;
   };
-  double mean = 0;
-  for (std::int64_t k = 0; k < nw; ++k) mean += w(k);
-  mean /= static_cast<double>(nw);
-  double num = 0, den = 0, prev = w(0) - mean;
-  den = prev * prev;
-  for (std::int64_t k = 1; k < nw; ++k) {
-    const double a = w(k) - mean;
-    den += a * a;
-    num += prev * a;
+  const double shift = w(0);
+  // Two independent chains of accumulators (the adds' latency, not the loads, bound one chain).
+  double sum0 = 0, sq0 = 0, lag0 = 0, sum1 = 0, sq1 = 0, lag1 = 0, prev = 0;  // a_0 = 0
+  std::int64_t k = 1;
+  for (; k + 1 < nw; k += 2) {
+    const double a = w(k) - shift, b = w(k + 1) - shift;
+    sum0 += a;
+    sq0 += a * a;
+    lag0 += prev * a;
+    sum1 += b;
+    sq1 += b * b;
+    lag1 += a * b;
+    prev = b;
+  }
+  for (; k < nw; ++k) {
+    const double a = w(k) - shift;
+    sum0 += a;
+    sq0 += a * a;
+    lag0 += prev * a;
     prev = a;
   }
+  const double sum = sum0 + sum1, sq = sq0 + sq1, lag = lag0 + lag1;
+  const double nd = static_cast<double>(nw), mean = sum / nd;
+  const double den = sq - nd * mean * mean;
+  const double num = lag - mean * (2.0 * sum - prev) + (nd - 1.0) * mean * mean;
   return den > 0 ? num / den : 0.0;
 }
 
@@ -150,38 +168,40 @@ double equivalent_dof(AllanType t, int alpha, std::int64_t m, std::int64_t n) {
   return 0.0;
 }
 
-int identify_noise(std::span<const double> x, bool phase, std::int64_t m, AllanType type) {
-  const auto n_x = static_cast<std::int64_t>(x.size());
-  // The series prepare() would store, read in place: phase decimated by m, or frequency cluster
-  // means as m-lag differences of x.
-  const std::int64_t n_z = phase ? (n_x + m - 1) / m : (n_x - 1) / m;
-  auto z_phase = [&](std::int64_t k) { return x[k * m]; };
-  auto z_freq = [&](std::int64_t k) { return x[(k + 1) * m] - x[k * m]; };
-  const int dmax = (type == AllanType::hadamard || type == AllanType::hadamard_non_overlapping ||
-                    type == AllanType::hadamard_total)
-                       ? 3
-                       : 2;
-  if (n_z >= 30) {
-    for (int d = 0;; ++d) {
-      const double r1 =
-          phase ? lag1_of_difference(z_phase, n_z, d) : lag1_of_difference(z_freq, n_z, d);
-      const double delta = r1 / (1.0 + r1);
-      if (delta < 0.25 || d >= dmax) {
-        const double p = -2.0 * (delta + d);
-        int alpha = static_cast<int>(std::lround(p)) + (phase ? 2 : 0);
-        return std::clamp(alpha, -2, 2);
-      }
+namespace {
+
+int max_differences(AllanType type) {
+  return (type == AllanType::hadamard || type == AllanType::hadamard_non_overlapping ||
+          type == AllanType::hadamard_total)
+             ? 3
+             : 2;
+}
+
+// The lag-1 autocorrelation method on n_z ≥ 30 points z(k): difference until δ = r₁/(1 + r₁) <
+// 0.25 (at most dmax times), α = round(−2(δ + d)) + 2·[phase].
+template <class Z>
+int lag1_alpha(const Z& z, std::int64_t n_z, bool phase, int dmax) {
+  for (int d = 0;; ++d) {
+    const double r1 = lag1_of_difference(z, n_z, d);
+    const double delta = r1 / (1.0 + r1);
+    if (delta < 0.25 || d >= dmax) {
+      const double p = -2.0 * (delta + d);
+      const int alpha = static_cast<int>(std::lround(p)) + (phase ? 2 : 0);
+      return std::clamp(alpha, -2, 2);
     }
   }
-  // Few points: B1 ratio on frequency cluster means (the m-lag differences of x, for phase and
-  // frequency data alike).
-  const std::vector<double> f = prepare(x, false, m);
+}
+
+// Few points: the B1 ratio on the frequency cluster means f, and where it says PM (α ≥ 1), white FM
+// / flicker PM / white PM by R(n) = MVAR/AVAR of the phase x at m (Stable32's second ratio), with
+// theory 1/2, 3.37/(1.038 + 3 ln(π m)) (f_h = 1/(2τ₀)) and 1/m, split at geometric means. x is
+// asked for only then (`phase_of()`): the one case that needs the whole phase.
+template <class PhaseOf>
+int few_point_alpha(const std::vector<double>& f, std::int64_t m, const PhaseOf& phase_of) {
   if (f.size() < 3) return 0;
   const int a = b1_noise(f);
   if (a < 1) return a;
-  // B1 cannot tell white/flicker PM from each other (same μ) and is noisy with few points: decide
-  // between white FM, flicker PM and white PM by R(n) = MVAR/AVAR (Stable32's second ratio), with
-  // theory 1/2, 3.37/(1.038 + 3 ln(π m)) (f_h = 1/(2τ₀)) and 1/m, split at geometric means.
+  const std::span<const double> x = phase_of();
   const auto n = static_cast<std::int64_t>(x.size());
   if (n < 3 * m + 1) return a;
   auto d2 = [&](std::int64_t i) { return x[i + 2 * m] - 2.0 * x[i + m] + x[i]; };
@@ -205,16 +225,122 @@ int identify_noise(std::span<const double> x, bool phase, std::int64_t m, AllanT
   return 2;
 }
 
-void fill_allan_intervals(AllanResult& r, std::span<const double> x, bool phase_input,
-                          const AllanOptions& opt) {
-  const auto n_phase = static_cast<std::int64_t>(x.size());
+}  // namespace
+
+int identify_noise(std::span<const double> x, bool phase, std::int64_t m, AllanType type) {
+  const auto n_x = static_cast<std::int64_t>(x.size());
+  // The series prepare() would store, read in place: phase decimated by m, or frequency cluster
+  // means as m-lag differences of x.
+  const std::int64_t n_z = phase ? (n_x + m - 1) / m : (n_x - 1) / m;
+  auto z_phase = [&](std::int64_t k) { return x[k * m]; };
+  auto z_freq = [&](std::int64_t k) { return x[(k + 1) * m] - x[k * m]; };
+  const int dmax = max_differences(type);
+  if (n_z >= 30)
+    return phase ? lag1_alpha(z_phase, n_z, true, dmax) : lag1_alpha(z_freq, n_z, false, dmax);
+  // Few points: B1 ratio on frequency cluster means (the m-lag differences of x, for phase and
+  // frequency data alike).
+  return few_point_alpha(prepare(x, false, m), m, [&] { return x; });
+}
+
+std::vector<int> identify_noise_octaves(std::span<const double> y, double tau0,
+                                        const std::vector<std::int64_t>& ms, AllanType type) {
+  const int dmax = max_differences(type);
+  const auto n = static_cast<std::int64_t>(y.size());
+  // Cluster sums at m = 2^k: each level is made from pairs of the previous one in the same pass
+  // that takes the previous level's lag-1 sums (one read of the data per level), into two
+  // alternating buffers (N/2 and N/4), so a level stays intact for more differencing passes.
+  LargeBuffer buf_a, buf_b;
+  const double* cur = y.data();
+  std::int64_t cur_m = 1, cur_n = n;
+  LargeBuffer x;  // the phase, only if a few-point R(n) test needs it
+  auto phase_of = [&]() -> std::span<const double> {
+    if (x.size() == 0) {
+      x = LargeBuffer(y.size() + 1);
+      integrate_frequency(y, tau0, x.data());
+    }
+    return x.span();
+  };
+  std::vector<int> out;
+  std::size_t idx = 0;
+  while (idx < ms.size()) {
+    const bool want = ms[idx] == cur_m;
+    const bool need_next = cur_m < ms.back();
+    double* next = nullptr;
+    const std::int64_t next_n = cur_n / 2;
+    if (need_next) {
+      if (cur == buf_a.data() && cur_m > 1) {
+        if (buf_b.size() == 0)
+          buf_b = LargeBuffer(static_cast<std::size_t>(std::max<std::int64_t>(n / 4, 1)));
+        next = buf_b.data();
+      } else {
+        if (buf_a.size() == 0)
+          buf_a = LargeBuffer(static_cast<std::size_t>(std::max<std::int64_t>(n / 2, 1)));
+        next = buf_a.data();
+      }
+    }
+    auto z = [cur](std::int64_t k) { return cur[k]; };
+    if (want && cur_n >= 30) {
+      // d = 0 sums fused with the next level (the algebra of lag1_of_difference).
+      const double shift = cur[0];
+      double sum = 0, sq = 0, lag = 0, prev = 0;
+      for (std::int64_t i = 0; i < next_n; ++i) {
+        const double u = cur[2 * i], v = cur[2 * i + 1];
+        if (next) next[i] = u + v;
+        const double a = u - shift, b = v - shift;
+        sum += a + b;
+        sq += a * a + b * b;
+        lag += prev * a + a * b;
+        prev = b;
+      }
+      if (cur_n % 2 != 0) {
+        const double a = cur[cur_n - 1] - shift;
+        sum += a;
+        sq += a * a;
+        lag += prev * a;
+        prev = a;
+      }
+      const double nd = static_cast<double>(cur_n), mean = sum / nd;
+      const double den = sq - nd * mean * mean;
+      const double num = lag - mean * (2.0 * sum - prev) + (nd - 1.0) * mean * mean;
+      const double r1 = den > 0 ? num / den : 0.0;
+      const double delta = r1 / (1.0 + r1);
+      if (delta < 0.25 || dmax == 0) {
+        out.push_back(std::clamp(static_cast<int>(std::lround(-2.0 * delta)), -2, 2));
+      } else {
+        out.push_back(lag1_alpha(z, cur_n, false, dmax));  // repeats d = 0 (cheap), then d ≥ 1
+      }
+    } else {
+      if (want)
+        out.push_back(few_point_alpha(std::vector<double>(cur, cur + cur_n), cur_m, phase_of));
+      if (next)
+        for (std::int64_t i = 0; i < next_n; ++i) next[i] = cur[2 * i] + cur[2 * i + 1];
+    }
+    if (want) ++idx;
+    if (!next) break;
+    cur = next;
+    cur_n = next_n;
+    cur_m *= 2;
+  }
+  return out;
+}
+
+void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<const double> y,
+                          std::int64_t n_phase, bool phase_input, const AllanOptions& opt) {
   const double p_hi = 0.5 * (1.0 + opt.confidence);
   const double p_lo = 0.5 * (1.0 - opt.confidence);
   if (!intervals_defined(r.type)) return;
+  // Frequency data on octave sizes: every α from one sweep of pairwise cluster sums of y.
+  std::vector<int> octave_alpha;
+  const bool octaves =
+      std::is_sorted(r.m.begin(), r.m.end()) &&
+      std::all_of(r.m.begin(), r.m.end(), [](std::int64_t m) { return (m & (m - 1)) == 0; });
+  if (!opt.noise_alpha && !phase_input && octaves && !y.empty())
+    octave_alpha = identify_noise_octaves(y, 1.0 / r.rate_hz, r.m, r.type);
   for (std::size_t i = 0; i < r.m.size(); ++i) {
     const std::int64_t m = r.m[i];
-    const int alpha =
-        opt.noise_alpha ? *opt.noise_alpha : identify_noise(x, phase_input, m, r.type);
+    const int alpha = opt.noise_alpha         ? *opt.noise_alpha
+                      : !octave_alpha.empty() ? octave_alpha[i]
+                                              : identify_noise(x, phase_input, m, r.type);
     r.alpha[i] = alpha;
     const double edf = equivalent_dof(r.type, alpha, m, n_phase);
     const double dev = r.deviation[i];

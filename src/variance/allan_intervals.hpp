@@ -3,6 +3,7 @@
 // (lag-1 autocorrelation, Riley & Greenhall 2004; B1 ratio for few points) and χ² intervals.
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "latent/variance/allan_variance.hpp"
 
@@ -24,7 +25,19 @@ double equivalent_dof(AllanType t, int alpha, std::int64_t m, std::int64_t n);
 // Whether t gets intervals at all (Theo1, MTIE and TIE rms do not).
 bool intervals_defined(AllanType t);
 
-void fill_allan_intervals(AllanResult& r, std::span<const double> x, bool phase_input,
-                          const AllanOptions& opt);
+// α at each of `ms` (ascending powers of two) for frequency data y, from one O(N) sweep of
+// pairwise cluster sums (the cluster means at 2m are means of pairs at m): the same decisions as
+// identify_noise on x = [0, cumsum(y − ȳ)]·τ₀, without building x (only a few-point R(n) test
+// builds it).
+std::vector<int> identify_noise_octaves(std::span<const double> y, double tau0,
+                                        const std::vector<std::int64_t>& ms, AllanType type);
+
+// x[0..N] = [0, cumsum(y − ȳ)]·τ₀ (MATHS 3.3), written to x (N + 1 values).
+void integrate_frequency(std::span<const double> y, double tau0, double* x);
+
+// x: the phase (may be empty when y is given and the sizes are octaves); y: the frequency data
+// (empty for phase input); n_phase: the phase length N_x.
+void fill_allan_intervals(AllanResult& r, std::span<const double> x, std::span<const double> y,
+                          std::int64_t n_phase, bool phase_input, const AllanOptions& opt);
 
 }  // namespace latent::variance::detail

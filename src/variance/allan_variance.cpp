@@ -8,6 +8,7 @@
 
 #include "latent/core/distributions.hpp"
 #include "latent/core/error.hpp"
+#include "latent/core/large_buffer.hpp"
 #include "latent/core/screen.hpp"
 #include "variance/allan_intervals.hpp"
 #include "variance/haar_pyramid.hpp"
@@ -221,11 +222,33 @@ AllanResult compute(std::span<const double> x_phase, std::span<const double> y_f
     }
     r.deviation[i] = std::sqrt(r.variance[i]);
   }
-  if (opt.intervals) detail::fill_allan_intervals(r, x_phase, phase_input, opt);
+  if (opt.intervals) detail::fill_allan_intervals(r, x_phase, y_freq, n_phase, phase_input, opt);
   return r;
 }
 
 }  // namespace
+
+namespace detail {
+void integrate_frequency(std::span<const double> y, double tau0, double* x) {
+  // The running sum is anchored in long double once per block of 256 samples and kept in double
+  // inside a block: a long-double add and multiply per sample cost more than the rest of the
+  // pass, and the block sums keep the accuracy (≤ 256 ulp of a block's partial sum).
+  const double mean = accurate_mean(y);
+  x[0] = 0.0;
+  long double anchor = 0;
+  constexpr std::size_t kBlock = 256;
+  for (std::size_t c = 0; c < y.size(); c += kBlock) {
+    const std::size_t e = std::min(y.size(), c + kBlock);
+    const double base = static_cast<double>(anchor * tau0);
+    double part = 0;
+    for (std::size_t i = c; i < e; ++i) {
+      part += y[i] - mean;
+      x[i + 1] = base + part * tau0;
+    }
+    anchor += part;
+  }
+}
+}  // namespace detail
 
 std::vector<std::int64_t> cluster_sizes(std::int64_t n_samples, AllanType type,
                                         const TauGrid& grid) {
@@ -297,34 +320,13 @@ AllanResult allan_variance(std::span<const double> y, double rate_hz, const Alla
                           ", expected a finite value > 0");
   const double tau0 = 1.0 / rate_hz;
   // MATHS 3.3: x = [0, cumsum(y − ȳ)]·τ₀ (N + 1 phase points). Skipped when the octave
-  // overlapping path needs only y and no intervals are asked.
-  std::vector<double> x;
-  const bool need_x = !(opt.type == AllanType::overlapping &&
-                        opt.taus.kind == TauGridKind::octave && !opt.intervals);
-  if (need_x) {
-    // The running sum is anchored in long double once per block of 256 samples and kept in
-    // double inside a block: a long-double add and multiply per sample cost more than the rest
-    // of the pass, and the block sums keep the accuracy (≤ 256 ulp of a block's partial sum).
-    const double mean = detail::accurate_mean(y);
-    x.reserve(y.size() + 1);  // written once, not zero-filled first
-    x.push_back(0.0);
-    long double anchor = 0;
-    constexpr std::size_t kBlock = 256;
-    for (std::size_t c = 0; c < y.size(); c += kBlock) {
-      const std::size_t e = std::min(y.size(), c + kBlock);
-      const double base = static_cast<double>(anchor * tau0);
-      double part = 0;
-      for (std::size_t i = c; i < e; ++i) {
-        part += y[i] - mean;
-        x.push_back(base + part * tau0);
-      }
-      anchor += part;
-    }
-  } else {
-    x.resize(0);
-  }
-  return compute(x, y, static_cast<std::int64_t>(y.size()) + 1, static_cast<std::int64_t>(y.size()),
-                 false, tau0, opt);
+  // overlapping path needs only y.
+  // The octave overlapping Allan variance and its noise identification work on y alone.
+  const bool need_x = !(opt.type == AllanType::overlapping && opt.taus.kind == TauGridKind::octave);
+  LargeBuffer x(need_x ? y.size() + 1 : 0);  // written once, not zero-filled first
+  if (need_x) detail::integrate_frequency(y, tau0, x.data());
+  return compute(x.span(), y, static_cast<std::int64_t>(y.size()) + 1,
+                 static_cast<std::int64_t>(y.size()), false, tau0, opt);
 }
 
 AllanResult allan_variance_phase(std::span<const double> x, double tau0_s,
