@@ -10,6 +10,7 @@
 
 #include "latent/core/error.hpp"
 #include "latent/variance/allan_variance.hpp"
+#include "variance/allan_intervals.hpp"
 
 namespace lv = latent::variance;
 
@@ -161,5 +162,47 @@ TEST(TimeIntervalError, FrequencyDataIsRefused) {
     } catch (const latent::InvalidArgument& e) {
       EXPECT_NE(std::string(e.what()).find("phase"), std::string::npos) << e.what();
     }
+  }
+}
+
+// The octave sweep of rate data (pairwise cluster sums, no phase array) decides α exactly as the
+// per-τ identification on the integrated phase, for the noises it must tell apart: white FM,
+// random-walk FM, white PM (differenced white noise) and a mix, at every octave down to the
+// few-point B1/R(n) sizes.
+TEST(NoiseIdentification, OctaveSweepOfRateDataEqualsThePerTauMethodOnThePhase) {
+  std::mt19937_64 g(8);
+  std::normal_distribution<double> z;
+  const std::size_t n = 1 << 15;
+  std::vector<std::vector<double>> series(4, std::vector<double>(n));
+  double rw = 0, last = z(g);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = z(g);
+    rw += e;
+    series[0][i] = z(g);              // white FM
+    series[1][i] = rw;                // random-walk FM
+    series[2][i] = e - last;          // white PM as rate data
+    series[3][i] = z(g) + 0.02 * rw;  // white FM → random walk FM across the octaves
+    last = e;
+  }
+  std::vector<std::int64_t> ms;
+  for (std::int64_t m = 1; m <= std::int64_t(n) / 4; m *= 2) ms.push_back(m);
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const auto& y = series[s];
+    std::vector<double> x(y.size() + 1);
+    latent::variance::detail::integrate_frequency(y, 1.0, x.data());
+    const auto sweep =
+        latent::variance::detail::identify_noise_octaves(y, 1.0, ms, lv::AllanType::overlapping);
+    ASSERT_EQ(sweep.size(), ms.size());
+    // …and they are told apart where each dominates (m = 1: rate data white FM 0, RW FM −2,
+    // white PM 2; the mix is white FM at m = 1 and random walk FM at m = 512, 64 cluster means).
+    const int expected_first[] = {0, -2, 2, 0};
+    EXPECT_EQ(sweep.front(), expected_first[s]) << "series " << s;
+    if (s == 3) {
+      EXPECT_EQ(sweep[9], -2);
+    }
+    for (std::size_t i = 0; i < ms.size(); ++i)
+      EXPECT_EQ(sweep[i], latent::variance::detail::identify_noise(x, false, ms[i],
+                                                                   lv::AllanType::overlapping))
+          << "series " << s << " m " << ms[i];
   }
 }
