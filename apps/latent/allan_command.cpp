@@ -34,7 +34,8 @@ struct AllanArgs {
 
 // One column after the preparation steps (conversion, averaging, drift removal), in that order.
 struct Prepared {
-  std::vector<double> values;
+  std::vector<double> owned;       // the prepared samples, when a step changed them
+  std::span<const double> values;  // what the statistic reads: `owned`, or the column itself
   double rate_hz = 1;
   bool phase = false;
   std::optional<variance::DriftFit> drift;
@@ -44,23 +45,27 @@ Prepared prepare(const Series& s, const AllanArgs& a) {
   Prepared p;
   p.phase = a.data == "phase";
   p.rate_hz = s.rate_hz;
+  p.values = s.samples;  // no copy unless a step asks for one
   const double tau0 = 1.0 / s.rate_hz;
   if (a.convert_to == "phase" && !p.phase) {
-    p.values = variance::frequency_to_phase(s.samples, tau0);
+    p.owned = variance::frequency_to_phase(p.values, tau0);
     p.phase = true;
   } else if (a.convert_to == "frequency" && p.phase) {
-    p.values = variance::phase_to_frequency(s.samples, tau0);
+    p.owned = variance::phase_to_frequency(p.values, tau0);
     p.phase = false;
-  } else {
-    p.values.assign(s.samples.begin(), s.samples.end());
   }
+  if (!p.owned.empty()) p.values = p.owned;
   if (a.average > 1) {
-    p.values = variance::average_by(p.values, a.average, p.phase);
+    p.owned = variance::average_by(p.values, a.average, p.phase);
+    p.values = p.owned;
     p.rate_hz /= static_cast<double>(a.average);
   }
-  if (!a.remove_drift.empty())
-    p.drift = variance::remove_drift(p.values, 1.0 / p.rate_hz,
+  if (!a.remove_drift.empty()) {
+    if (p.owned.empty()) p.owned.assign(p.values.begin(), p.values.end());
+    p.drift = variance::remove_drift(p.owned, 1.0 / p.rate_hz,
                                      variance::parse_drift_model(a.remove_drift));
+    p.values = p.owned;
+  }
   return p;
 }
 

@@ -62,7 +62,7 @@ Bytes gunzip_file(const std::filesystem::path& path, std::size_t size_hint) {
 
 void Bytes::reserve(std::size_t capacity) {
   if (capacity <= cap_) return;
-  std::unique_ptr<char[]> next(new char[capacity]);  // default-initialised: no page touched yet
+  auto next = allocate_large(capacity);  // uninitialised: no page touched yet
   if (size_ > 0) std::memcpy(next.get(), buf_.get(), size_);
   buf_ = std::move(next);
   cap_ = capacity;

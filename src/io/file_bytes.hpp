@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "latent/core/large_buffer.hpp"
+
 namespace latent::io::detail {
 
 // A byte buffer that is not zero-filled on allocation (a 40 MB memset costs as much as parsing
@@ -15,15 +17,15 @@ class Bytes {
   Bytes() = default;
   explicit Bytes(std::size_t capacity) { reserve(capacity); }
   void reserve(std::size_t capacity);  // keeps the content
-  char* data() { return buf_.get(); }
-  const char* data() const { return buf_.get(); }
+  char* data() { return reinterpret_cast<char*>(buf_.get()); }
+  const char* data() const { return reinterpret_cast<const char*>(buf_.get()); }
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return cap_; }
   void set_size(std::size_t n) { size_ = n; }
-  std::string_view view() const { return {buf_.get(), size_}; }
+  std::string_view view() const { return {data(), size_}; }
 
  private:
-  std::unique_ptr<char[]> buf_;
+  std::unique_ptr<unsigned char[], FreeDeleter> buf_;  // allocate_large: huge pages when large
   std::size_t size_ = 0;
   std::size_t cap_ = 0;
 };

@@ -12,6 +12,7 @@
 
 #include "io/file_bytes.hpp"
 #include "latent/core/error.hpp"
+#include "latent/core/large_buffer.hpp"
 #include "latent/core/message.hpp"
 #include "latent/io/atomic_file.hpp"
 
@@ -240,7 +241,10 @@ Table parse_npy(std::string_view bytes, std::string_view source) {
   t.source = std::string(source);
   const char* p = bytes.data() + offset;
   for (std::size_t j = 0; j < cols; ++j) {
-    std::vector<double> v(rows);
+    std::vector<double> v;
+    v.reserve(rows);
+    advise_huge_pages(v.data(), rows * sizeof(double));  // before the first write touches it
+    v.resize(rows);
     for (std::size_t i = 0; i < rows; ++i) {
       // C order: element (i, j) at i·cols + j; Fortran order: at j·rows + i.
       const std::size_t idx = h.fortran ? j * rows + i : i * cols + j;

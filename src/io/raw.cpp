@@ -6,6 +6,7 @@
 
 #include "io/file_bytes.hpp"
 #include "latent/core/error.hpp"
+#include "latent/core/large_buffer.hpp"
 
 namespace latent::io {
 
@@ -42,7 +43,10 @@ Table read_raw(const std::filesystem::path& path, const RawOptions& options) {
   Table t;
   t.source = path.string();
   for (std::size_t j = 0; j < options.columns; ++j) {
-    std::vector<double> v(rows);
+    std::vector<double> v;
+    v.reserve(rows);
+    advise_huge_pages(v.data(), rows * sizeof(double));  // before the first write touches it
+    v.resize(rows);
     for (std::size_t i = 0; i < rows; ++i) {
       const char* p = bytes.data() + i * row_bytes + j * item;
       if (item == 8) {

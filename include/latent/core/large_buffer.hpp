@@ -14,6 +14,11 @@ struct FreeDeleter {
   void operator()(void* p) const noexcept;
 };
 
+// Advises [p, p + bytes) as transparent huge pages where it covers whole 2 MiB pages (for storage
+// from another allocator, e.g. a std::vector after reserve() and before it is written). No-op
+// below 2 MiB; advice only (errors ignored).
+void advise_huge_pages(void* p, std::size_t bytes) noexcept;
+
 // `bytes` of uninitialised storage, aligned to 64 bytes at least. Throws std::bad_alloc.
 std::unique_ptr<unsigned char[], FreeDeleter> allocate_large(std::size_t bytes);
 
