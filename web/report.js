@@ -31,13 +31,33 @@
   window.addEventListener("unhandledrejection", function (e) {
     errors.push("unhandled rejection: " + text([e.reason]));
   });
+  var finished = false;
   document.addEventListener("securitypolicyviolation", function (e) {
     errors.push("blocked by the Content-Security-Policy: " + e.violatedDirective + " " +
                 e.blockedURI);
+    // The violation event is queued when the request is refused, which can be after the charts
+    // are done: the counts on <body> stay true to what happened.
+    if (finished) publish();
   });
 
   function marks(el) {
     return el.querySelectorAll("svg g.role-mark > *").length;
+  }
+
+  // The error and warning counts and messages on <body> (again whenever one comes late).
+  function publish() {
+    var body = document.body;
+    body.setAttribute("data-errors", String(errors.length));
+    body.setAttribute("data-warnings", String(warnings.length));
+    if (errors.length || warnings.length) {
+      var pre = document.getElementById("latent-messages");
+      if (!pre) {
+        pre = document.createElement("pre");
+        pre.id = "latent-messages";
+        body.appendChild(pre);
+      }
+      pre.textContent = errors.concat(warnings).join("\n");
+    }
   }
 
   function finish(counts) {
@@ -46,14 +66,8 @@
     body.setAttribute("data-charts-total", String(counts.length));
     body.setAttribute("data-charts-rendered", String(rendered));
     body.setAttribute("data-chart-marks", counts.join(","));
-    body.setAttribute("data-errors", String(errors.length));
-    body.setAttribute("data-warnings", String(warnings.length));
-    if (errors.length || warnings.length) {
-      var pre = document.createElement("pre");
-      pre.id = "latent-messages";
-      pre.textContent = errors.concat(warnings).join("\n");
-      body.appendChild(pre);
-    }
+    publish();
+    finished = true;
     body.setAttribute("data-report-done", "1");
   }
 

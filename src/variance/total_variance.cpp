@@ -31,6 +31,24 @@ void extended_prefix(std::span<const double> s, std::int64_t m, std::vector<long
   }
 }
 
+// Mean over the N − 3m + 1 subsequences of v of (1/6m) Σ_{j<6m} z_j², where z_j is the second
+// difference of m-point sums of the detrended, reflected 9m-point extension, divided by m: the
+// common core of Mod Totvar (v = phase) and Htotvar (v = frequency).
+long double mean_extended_square(std::span<const double> v, std::int64_t m, std::int64_t terms) {
+  std::vector<long double> p;
+  long double total = 0;
+  for (std::int64_t start = 0; start < terms; ++start) {
+    extended_prefix(v.subspan(start, 3 * m), m, p);
+    long double ss = 0;
+    for (std::int64_t j = 0; j < 6 * m; ++j) {
+      const long double z = (p[j + 3 * m] - 3 * p[j + 2 * m] + 3 * p[j + m] - p[j]) / m;
+      ss += z * z;
+    }
+    total += ss / (6 * m);
+  }
+  return total / static_cast<long double>(terms);
+}
+
 }  // namespace
 
 double total_variance(std::span<const double> x, std::int64_t m, double tau0, std::int64_t& terms) {
@@ -70,20 +88,9 @@ double modified_total_variance(std::span<const double> x, std::int64_t m, double
     terms = 0;
     return std::nan("");
   }
-  std::vector<long double> p;
-  long double total = 0;
-  for (std::int64_t start = 0; start < terms; ++start) {
-    extended_prefix(x.subspan(start, 3 * m), m, p);
-    long double ss = 0;
-    for (std::int64_t j = 0; j < 6 * m; ++j) {
-      // z_j = (1/m) Σ_{k=j}^{j+m−1} (e_{k+2m} − 2e_{k+m} + e_k)
-      const long double z = (p[j + 3 * m] - 3 * p[j + 2 * m] + 3 * p[j + m] - p[j]) / m;
-      ss += z * z;
-    }
-    total += ss / (6 * m);
-  }
+  // z_j = (1/m) Σ_{k=j}^{j+m−1} (e_{k+2m} − 2e_{k+m} + e_k): the modified Allan variance terms.
   const double tau = static_cast<double>(m) * tau0;
-  return static_cast<double>(total / (2.0L * tau * tau * static_cast<long double>(terms)));
+  return static_cast<double>(mean_extended_square(x, m, terms) / (2.0L * tau * tau));
 }
 
 double hadamard_total_variance(std::span<const double> y, std::int64_t m, double tau0,
@@ -104,19 +111,8 @@ double hadamard_total_variance(std::span<const double> y, std::int64_t m, double
     terms = n - 2;
     return static_cast<double>(s / (6.0L * static_cast<long double>(terms)));
   }
-  std::vector<long double> p;
-  long double total = 0;
-  for (std::int64_t start = 0; start < terms; ++start) {
-    extended_prefix(y.subspan(start, 3 * m), m, p);
-    long double ss = 0;
-    for (std::int64_t j = 0; j < 6 * m; ++j) {
-      // m-point means ȳ_j, ȳ_{j+m}, ȳ_{j+2m}: H = ȳ_{j+2m} − 2ȳ_{j+m} + ȳ_j
-      const long double h = (p[j + 3 * m] - 3 * p[j + 2 * m] + 3 * p[j + m] - p[j]) / m;
-      ss += h * h;
-    }
-    total += ss / (6 * m);
-  }
-  return static_cast<double>(total / (6.0L * static_cast<long double>(terms)));
+  // H_j = ȳ_{j+2m} − 2ȳ_{j+m} + ȳ_j of m-point means: the Hadamard variance terms.
+  return static_cast<double>(mean_extended_square(y, m, terms) / 6.0L);
 }
 
 double theo1_variance(std::span<const double> x, std::int64_t m, double tau0, std::int64_t& terms) {

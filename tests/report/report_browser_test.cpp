@@ -203,8 +203,8 @@ TEST_F(ReportInBrowser, BlockedRequestsAndBrokenChartsAreCaught) {
   std::string html = read_all(dir_ / "imu.html");
   std::string fetching = html;
   // The rejected fetch is left unhandled: the page records it whenever the CSP's violation event
-  // arrives (in one parallel ctest run of three it came after the page had finished), and Chromium
-  // logs the refusal itself.
+  // arrives, also after the charts are done (it came after them in parallel ctest runs; the page
+  // script then publishes the count again), and Chromium logs the refusal itself.
   fetching.insert(fetching.find("<h1>"), "<script>fetch(\"http://example.com/x.json\");</script>");
   std::ofstream(dir_ / "fetching.html", std::ios::binary) << fetching;
   Rendered r = open("fetching.html");

@@ -3,10 +3,13 @@
 // columns, Stable32 result tables. Independent of the io module on purpose (a second reader).
 #include <zlib.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -117,6 +120,34 @@ inline std::vector<Stable32Row> read_stable32(const std::filesystem::path& path)
     rows.push_back(r);
   }
   return rows;
+}
+
+// One entry of stable32/manifest.json.
+struct Stable32Case {
+  std::string result_file, data, data_type, statistic;
+  double tau0 = 1;
+  bool has_ci = false;
+  double ci_tol = 1e-3;  // tolerance_ci_rel when the manifest gives one
+};
+
+// The manifest's entries whose statistic `keep` accepts.
+template <class Keep>
+std::vector<Stable32Case> stable32_cases(const std::filesystem::path& dir, const Keep& keep) {
+  std::ifstream in(dir / "manifest.json");
+  const auto j = nlohmann::json::parse(in);
+  std::vector<Stable32Case> out;
+  for (const auto& f : j.at("files")) {
+    Stable32Case c{f.at("result_file"),
+                   f.at("data"),
+                   f.at("data_type"),
+                   f.at("statistic"),
+                   f.at("tau0_s").get<double>(),
+                   f.at("has_ci").get<bool>()};
+    if (f.contains("tolerance_ci_rel") && f.at("tolerance_ci_rel").is_number())
+      c.ci_tol = f.at("tolerance_ci_rel").get<double>();
+    if (keep(c.statistic)) out.push_back(c);
+  }
+  return out;
 }
 
 }  // namespace latent::testing

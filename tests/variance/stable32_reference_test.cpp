@@ -37,26 +37,10 @@ const std::map<std::string, Kind>& kinds() {
   return k;
 }
 
-struct Case {
-  std::string result_file, data, data_type, statistic;
-  double tau0 = 1;
-  bool has_ci = false;
-};
+using Case = lt::Stable32Case;
 
 std::vector<Case> cases(const std::filesystem::path& dir) {
-  std::ifstream in(dir / "manifest.json");
-  const auto j = nlohmann::json::parse(in);
-  std::vector<Case> out;
-  for (const auto& f : j.at("files")) {
-    Case c{f.at("result_file"),
-           f.at("data"),
-           f.at("data_type"),
-           f.at("statistic"),
-           f.at("tau0_s").get<double>(),
-           f.at("has_ci").get<bool>()};
-    if (kinds().count(c.statistic)) out.push_back(c);
-  }
-  return out;
+  return lt::stable32_cases(dir, [](const std::string& s) { return kinds().count(s) > 0; });
 }
 
 lv::AllanResult run(const Case& c, const std::vector<double>& data,

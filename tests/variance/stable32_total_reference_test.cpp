@@ -40,24 +40,10 @@ const std::map<std::string, Kind>& kinds() {
   return k;
 }
 
-struct Case {
-  std::string result_file, data, data_type, statistic;
-  double tau0 = 1;
-  double ci_tol = 1e-3;
-};
+using Case = lt::Stable32Case;
 
 std::vector<Case> cases(const std::filesystem::path& dir) {
-  std::ifstream in(dir / "manifest.json");
-  const auto j = nlohmann::json::parse(in);
-  std::vector<Case> out;
-  for (const auto& f : j.at("files")) {
-    Case c{f.at("result_file"), f.at("data"), f.at("data_type"), f.at("statistic"),
-           f.at("tau0_s").get<double>()};
-    if (f.contains("tolerance_ci_rel") && f.at("tolerance_ci_rel").is_number())
-      c.ci_tol = f.at("tolerance_ci_rel").get<double>();
-    if (kinds().count(c.statistic)) out.push_back(c);
-  }
-  return out;
+  return lt::stable32_cases(dir, [](const std::string& s) { return kinds().count(s) > 0; });
 }
 
 // Stable32 options the manifest names as known differences (not errors): the factor by which its
