@@ -41,34 +41,39 @@ def median_time(f, n=reps):
 
 
 def run_latent(path, args):
+    """The process alone is timed (start, read, compute, write the JSON); reading its JSON back
+    into Python is not."""
     out = path + ".json"
     cmd = [latent, "allan", path, "--format", "raw", "--raw-dtype", "f64", "--rate", "1", "-q",
            "-o", out] + args
-    subprocess.run(cmd, check=True)
+    t, _ = median_time(lambda: subprocess.run(cmd, check=True))
     with open(out) as f:
         j = json.load(f)
     os.unlink(out)
     c = j["columns"][0]
-    return np.array(c["cluster_samples"]), np.array(c["deviation"])
+    return t, np.array(c["cluster_samples"]), np.array(c["deviation"])
 
 
 def row(name, n, data, at_fn, at_kw, latent_args, tmp):
     path = os.path.join(tmp, "x.f64")
     data.astype("<f8").tofile(path)
     t_at, (taus, dev_at, _, _) = median_time(lambda: at_fn(data, rate=1.0, **at_kw)[:4])
-    t_l, (m, dev_l) = median_time(lambda: run_latent(path, latent_args))
+    t_l, m, dev_l = run_latent(path, latent_args)
+    # The floor of any latent process on this file: start, read, summary (`latent info`).
+    info = [latent, "info", path, "--format", "raw", "--raw-dtype", "f64", "--rate", "1"]
+    t_floor, _ = median_time(lambda: subprocess.run(info, check=True, stdout=subprocess.DEVNULL))
     # Same τ: allantools returns τ (= m for rate 1; Theo1 τ = 0.75 m).
     common = min(len(dev_at), len(dev_l))
     rel = np.max(np.abs(dev_l[:common] / dev_at[:common] - 1.0)) if common else float("nan")
     print(f"| {name} | {n:.0e} | {len(dev_l)} | {t_at:.3f} | {t_l:.3f} | {t_at / t_l:.1f} | "
-          f"{rel:.1e} |", flush=True)
+          f"{t_floor:.3f} | {rel:.1e} |", flush=True)
 
 
 def main():
     rng = np.random.default_rng(16)
     print("| statistic (τ list) | N | τ values | allantools call [s] | latent process [s] | "
-          "ratio | max rel. diff |")
-    print("|---|---|---|---|---|---|---|")
+          "ratio | latent info, same file [s] | max rel. diff |")
+    print("|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         n = 10**6 if quick else 10**7
         y = rng.standard_normal(n) + np.cumsum(1e-3 * rng.standard_normal(n))

@@ -77,26 +77,53 @@ void check_options(const AllanOptions& opt, const char* fn) {
 
 // Σ over the terms of the squared difference of order d (2: Allan, 3: Hadamard) of phase x at lag
 // m, with start indices stepping by `stride` (1 overlapping, m non-overlapping).
+template <int D>
+double diff_at(const double* x, std::int64_t i, std::int64_t m) {
+  if constexpr (D == 2) {
+    return x[i + 2 * m] - 2.0 * x[i + m] + x[i];
+  } else {
+    return x[i + 3 * m] - 3.0 * x[i + 2 * m] + 3.0 * x[i + m] - x[i];
+  }
+}
+
+template <int D>
+long double sum_sq_diff_d(std::span<const double> x, std::int64_t m, std::int64_t stride,
+                          std::int64_t& terms) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  const std::int64_t last = n - 1 - D * m;  // last start index
+  terms = last < 0 ? 0 : last / stride + 1;
+  if (terms == 0) return 0;
+  const double* p = x.data();
+  long double s = 0;
+  // Blocks of 1024 terms summed in double (bounded rounding growth at N = 1e8), each with four
+  // independent accumulators so that the adds' latency does not bound the pass.
+  const std::int64_t block = 1024 * stride;
+  for (std::int64_t b = 0; b <= last; b += block) {
+    const std::int64_t e = std::min(last + 1, b + block);
+    double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+    std::int64_t i = b;
+    for (; i + 3 * stride < e; i += 4 * stride) {
+      const double v0 = diff_at<D>(p, i, m), v1 = diff_at<D>(p, i + stride, m),
+                   v2 = diff_at<D>(p, i + 2 * stride, m), v3 = diff_at<D>(p, i + 3 * stride, m);
+      a0 += v0 * v0;
+      a1 += v1 * v1;
+      a2 += v2 * v2;
+      a3 += v3 * v3;
+    }
+    for (; i < e; i += stride) {
+      const double v = diff_at<D>(p, i, m);
+      a0 += v * v;
+    }
+    s += (static_cast<long double>(a0) + a1) + (static_cast<long double>(a2) + a3);
+  }
+  return s;
+}
+
+// Σ over the terms of the squared difference of order d (2: Allan, 3: Hadamard) of phase x at lag
+// m, with start indices stepping by `stride` (1 overlapping, m non-overlapping).
 long double sum_sq_diff(std::span<const double> x, std::int64_t m, int d, std::int64_t stride,
                         std::int64_t& terms) {
-  const auto n = static_cast<std::int64_t>(x.size());
-  const std::int64_t last = n - 1 - d * m;  // last start index
-  long double s = 0;
-  terms = 0;
-  double acc = 0;
-  int k = 0;
-  for (std::int64_t i = 0; i <= last; i += stride) {
-    const double v = d == 2 ? x[i + 2 * m] - 2.0 * x[i + m] + x[i]
-                            : x[i + 3 * m] - 3.0 * x[i + 2 * m] + 3.0 * x[i + m] - x[i];
-    acc += v * v;
-    ++terms;
-    if (++k == 1024) {  // blocked summation: bounded rounding growth at N = 1e8
-      s += acc;
-      acc = 0;
-      k = 0;
-    }
-  }
-  return s + acc;
+  return d == 2 ? sum_sq_diff_d<2>(x, m, stride, terms) : sum_sq_diff_d<3>(x, m, stride, terms);
 }
 
 // Modified Allan (SP 1065 eq. 14): Σ_j [Σ_{i=j}^{j+m−1} (x_{i+2m} − 2x_{i+m} + x_i)]², j = 0..N−3m,

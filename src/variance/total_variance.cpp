@@ -64,18 +64,43 @@ double total_variance(std::span<const double> x, std::int64_t m, double tau0, st
     return x[k];
   };
   long double s = 0;
-  double acc = 0;
-  int blk = 0;
-  for (std::int64_t i = 1; i <= n - 2; ++i) {
-    const double v = at(i - m) - 2.0 * x[i] + at(i + m);
-    acc += v * v;
-    if (++blk == 1024) {
-      s += acc;
-      acc = 0;
-      blk = 0;
+  auto edge = [&](std::int64_t lo, std::int64_t hi) {  // points whose reach leaves the data
+    double acc = 0;
+    for (std::int64_t i = lo; i < hi; ++i) {
+      const double v = at(i - m) - 2.0 * x[i] + at(i + m);
+      acc += v * v;
     }
+    s += acc;
+  };
+  // Interior points [lo, hi) need no reflection: blocks of 1024 with four accumulators.
+  const std::int64_t lo = std::max<std::int64_t>(1, m), hi = std::min(n - 1, n - m);
+  if (lo >= hi) {
+    edge(1, n - 1);
+  } else {
+    edge(1, lo);
+    const double* p = x.data();
+    for (std::int64_t b = lo; b < hi; b += 1024) {
+      const std::int64_t e = std::min(hi, b + 1024);
+      double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+      std::int64_t i = b;
+      for (; i + 4 <= e; i += 4) {
+        const double v0 = p[i - m] - 2.0 * p[i] + p[i + m];
+        const double v1 = p[i + 1 - m] - 2.0 * p[i + 1] + p[i + 1 + m];
+        const double v2 = p[i + 2 - m] - 2.0 * p[i + 2] + p[i + 2 + m];
+        const double v3 = p[i + 3 - m] - 2.0 * p[i + 3] + p[i + 3 + m];
+        a0 += v0 * v0;
+        a1 += v1 * v1;
+        a2 += v2 * v2;
+        a3 += v3 * v3;
+      }
+      for (; i < e; ++i) {
+        const double v = p[i - m] - 2.0 * p[i] + p[i + m];
+        a0 += v * v;
+      }
+      s += (static_cast<long double>(a0) + a1) + (static_cast<long double>(a2) + a3);
+    }
+    edge(hi, n - 1);
   }
-  s += acc;
   const double tau = static_cast<double>(m) * tau0;
   return static_cast<double>(s / (2.0L * tau * tau * static_cast<long double>(terms)));
 }
