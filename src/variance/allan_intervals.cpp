@@ -244,6 +244,7 @@ int identify_noise(std::span<const double> x, bool phase, std::int64_t m, AllanT
 
 std::vector<int> identify_noise_octaves(std::span<const double> y, double tau0,
                                         const std::vector<std::int64_t>& ms, AllanType type) {
+  if (ms.empty()) return {};
   const int dmax = max_differences(type);
   const auto n = static_cast<std::int64_t>(y.size());
   // Cluster sums at m = 2^k: each level is made from pairs of the previous one in the same pass
@@ -315,7 +316,10 @@ std::vector<int> identify_noise_octaves(std::span<const double> y, double tau0,
       if (next)
         for (std::int64_t i = 0; i < next_n; ++i) next[i] = cur[2 * i] + cur[2 * i + 1];
     }
-    if (want) ++idx;
+    if (want) {  // the same α for a size asked more than once
+      const int a = out.back();
+      for (++idx; idx < ms.size() && ms[idx] == cur_m; ++idx) out.push_back(a);
+    }
     if (!next) break;
     cur = next;
     cur_n = next_n;

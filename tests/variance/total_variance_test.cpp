@@ -205,4 +205,17 @@ TEST(NoiseIdentification, OctaveSweepOfRateDataEqualsThePerTauMethodOnThePhase) 
                                                                    lv::AllanType::overlapping))
           << "series " << s << " m " << ms[i];
   }
+  // A size asked twice gets its α twice (and the sweep does not run past the list).
+  const std::vector<std::int64_t> twice = {1, 4, 4, 8};
+  const auto a = latent::variance::detail::identify_noise_octaves(series[3], 1.0, twice,
+                                                                  lv::AllanType::overlapping);
+  ASSERT_EQ(a.size(), twice.size());
+  EXPECT_EQ(a[1], a[2]);
+  lv::AllanOptions o;
+  o.taus.kind = lv::TauGridKind::explicit_m;
+  o.taus.m = twice;
+  const auto r = lv::allan_variance(series[3], 1.0, o);
+  ASSERT_EQ(r.alpha.size(), twice.size());
+  EXPECT_EQ(r.alpha[1], r.alpha[2]);
+  EXPECT_EQ(r.dev_low[1], r.dev_low[2]);
 }
