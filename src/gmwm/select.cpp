@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -155,6 +156,67 @@ std::string random_walk_like(const process::Model& m, std::span<const double> ta
              "says the same";
   }
   return "";
+}
+
+std::vector<StandIn> stand_ins(const std::vector<Candidate>& c, const process::Model& maximal,
+                               double alpha,
+                               const std::function<bool(std::size_t, std::size_t)>& equivalent) {
+  auto count = [](const process::Model& m) {
+    std::map<std::string, int> n;
+    for (std::size_t k = 0; k < m.size(); ++k) ++n[std::string(m[k].code())];
+    return n;
+  };
+  const auto n_max = count(maximal);
+  std::map<std::string, std::size_t> by_key;
+  for (std::size_t i = 0; i < c.size(); ++i) by_key.emplace(structure_key(c[i].model), i);
+  std::vector<StandIn> out;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const process::Model& m = c[i].model;
+    if (!c[i].eligible || !std::isfinite(c[i].criterion) || !m.has_values()) continue;
+    // The GM/AR1 components by their lag-one correlation φ (a GM's is e^{−βΔt}).
+    std::size_t fastest = m.size(), slowest = m.size();
+    double phi_fast = 0, phi_slow = 0;
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      const std::string code(m[k].code());
+      if (code != "GM" && code != "AR1") continue;
+      const double v = m[k].values()(0);
+      const double phi = code == "GM" ? std::exp(-v / m[k].rate_hz()) : v;
+      if (fastest == m.size() || std::abs(phi) < std::abs(phi_fast)) fastest = k, phi_fast = phi;
+      if (slowest == m.size() || phi > phi_slow) slowest = k, phi_slow = phi;
+    }
+    if (fastest == m.size()) continue;
+    const auto n = count(m);
+    for (const auto& [target, k] : {std::pair<std::string, std::size_t>{"WN", fastest},
+                                    std::pair<std::string, std::size_t>{"RW", slowest}}) {
+      const auto have = n.find(target);
+      const auto allowed = n_max.find(target);
+      if (allowed == n_max.end() || (have != n.end() && have->second >= allowed->second)) continue;
+      std::string text = target;
+      for (std::size_t q = 0; q < m.size(); ++q)
+        if (q != k) text += "+" + std::string(m[q].code());
+      const auto it = by_key.find(structure_key(process::Model::parse(text)));
+      if (it == by_key.end()) continue;
+      const std::size_t j = it->second;
+      // The smaller candidate may itself be degenerate (a DR collapsed next to it, say): its fit
+      // is then that of a still smaller candidate, which the stand-in is no better than either.
+      if ((c[j].status != Status::ok && c[j].status != Status::at_bound) ||
+          !std::isfinite(c[j].criterion))
+        continue;
+      const bool adequate = c[j].j_test.computed && c[j].j_test.p_value > alpha;
+      if (!adequate && !equivalent(j, i)) continue;
+      const std::string code(m[k].code());
+      int index = 0;
+      for (std::size_t q = 0; q <= k; ++q) index += m[q].code() == code;
+      out.push_back({i, j,
+                     code + "[" + std::to_string(index) + "] stands in for a " + target +
+                         ": the candidate with a " + target + " in its place (" + c[j].text +
+                         ", one parameter fewer) " +
+                         (adequate ? "passes the J-test (p = " + sci(c[j].j_test.p_value) + ")"
+                                   : std::string("is not distinguishable from this one"))});
+      break;
+    }
+  }
+  return out;
 }
 
 std::vector<std::size_t> rank_candidates(std::vector<Candidate>& c) {
@@ -335,23 +397,48 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
 
+  // Equivalence of two candidates: resample ν̂ ~ N(ν̂, V), each candidate's objective linearised
+  // at its estimate; candidate a is equivalent to b when the lower α/2 quantile of a's WVIC minus
+  // b's is ≤ 0.
+  const Eigen::MatrixXd E = detail::gaussian_draws(out.wv_covariance, opt.equivalence_draws,
+                                                   opt.fit.seed, kStreamEquivalence);
+  std::vector<Eigen::VectorXd> lin(models.size());
+  auto linearised = [&](std::size_t i) -> const Eigen::VectorXd& {
+    if (lin[i].size() == 0)
+      lin[i] = detail::linearised_objectives(scored[i].r, scored[i].H, out.omega, E);
+    return lin[i];
+  };
+  auto equivalent = [&](std::size_t a, std::size_t b) {
+    const Candidate &ca = scored[a].c, &cb = scored[b].c;
+    const Eigen::VectorXd d = (linearised(a) - linearised(b)).array() + (ca.optimism - cb.optimism);
+    std::vector<double> dv(d.data(), d.data() + d.size());
+    // A tolerance of 1e-9 of the criterion: candidates that are the same fit (a degenerate one and
+    // the smaller one it equals) differ by rounding only.
+    return detail::percentile(std::move(dv), opt.fit.alpha / 2) <=
+           1e-9 * std::max(1.0, std::abs(cb.criterion));
+  };
+
+  // A GM/AR1 standing in for the maximal model's WN or RW makes its candidate degenerate when the
+  // candidate with the WN/RW in its place is equivalent to it.
+  {
+    std::vector<Candidate> view;
+    view.reserve(scored.size());
+    for (const auto& sc : scored) view.push_back(sc.c);
+    for (const auto& s : detail::stand_ins(view, maximal, opt.fit.alpha, equivalent)) {
+      auto& c = scored[s.candidate].c;
+      c.degenerate = true;
+      c.eligible = false;
+      c.message += (c.message.empty() ? "" : "; ") + s.message;
+    }
+  }
+
   // Rank the candidates in place; their hat matrices and residuals follow the same permutation.
   std::vector<Candidate> cands;
-  for (auto& sc : scored) cands.push_back(std::move(sc.c));
+  for (auto& sc : scored) cands.push_back(sc.c);
   const auto order = detail::rank_candidates(cands);
   const std::size_t sel = detail::choose_candidate(cands, opt, out.message);
 
-  // Equivalence to the selected candidate: resample ν̂ ~ N(ν̂, V), each candidate's objective
-  // linearised at its estimate; a candidate is equivalent when the lower α/2 quantile of its
-  // WVIC minus the selected one's is ≤ 0.
-  const Eigen::MatrixXd E = detail::gaussian_draws(out.wv_covariance, opt.equivalence_draws,
-                                                   opt.fit.seed, kStreamEquivalence);
-  auto linearised = [&](std::size_t r) {
-    const auto& sc = scored[order[r]];
-    return detail::linearised_objectives(sc.r, sc.H, out.omega, E);
-  };
-  const Eigen::VectorXd f_sel = linearised(sel);
-  const Candidate& c_sel = cands[sel];
+  // Equivalence to the selected candidate.
   for (std::size_t i = 0; i < cands.size(); ++i) {
     auto& c = cands[i];
     if (i == sel) {
@@ -359,12 +446,7 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
       continue;
     }
     if (!std::isfinite(c.criterion)) continue;
-    const Eigen::VectorXd d = (linearised(i) - f_sel).array() + (c.optimism - c_sel.optimism);
-    std::vector<double> dv(d.data(), d.data() + d.size());
-    // A tolerance of 1e-9 of the criterion: candidates that are the same fit (a degenerate one and
-    // the smaller one it equals) differ by rounding only.
-    c.equivalent = detail::percentile(std::move(dv), opt.fit.alpha / 2) <=
-                   1e-9 * std::max(1.0, std::abs(c_sel.criterion));
+    c.equivalent = equivalent(order[i], order[sel]);
   }
   out.timings.candidates = seconds_since(t0);
 

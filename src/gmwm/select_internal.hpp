@@ -1,5 +1,6 @@
 #pragma once
 // Ranking and choice shared by select() and select_pooled() (internal).
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -13,6 +14,22 @@ namespace latent::gmwm::detail {
 // there), "" if none.
 std::string random_walk_like(const process::Model& m, std::span<const double> taus,
                              const Eigen::VectorXd& se);
+
+// A candidate whose fastest GM/AR1 stands in for a white noise, or whose slowest one for a random
+// walk, that the maximal model has and the candidate lacks: `smaller` is the index (into the
+// candidates as given) of the candidate with the WN/RW in its place (one parameter fewer), and
+// `message` says so. A stand-in is reported when the smaller candidate passes its J-test at
+// `alpha` (it is adequate for the data without the GM's extra bend) or `equivalent(smaller, i)`
+// holds (the data cannot tell the two apart; docs/gmwm.md). Only eligible candidates are checked;
+// the smaller one needs status ok or at_bound (degenerate itself is allowed: its fit is a still
+// smaller candidate's).
+struct StandIn {
+  std::size_t candidate = 0, smaller = 0;
+  std::string message;
+};
+std::vector<StandIn> stand_ins(const std::vector<Candidate>& c, const process::Model& maximal,
+                               double alpha,
+                               const std::function<bool(std::size_t, std::size_t)>& equivalent);
 
 // Sorts by criterion (non-finite last; ties by structure_key) and sets the ranks; returns the
 // permutation (ranked[r] was c[order[r]]).

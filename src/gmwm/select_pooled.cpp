@@ -172,12 +172,8 @@ PooledSelection select_pooled(std::span<const SeriesView> reps, const process::M
   }
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
-  const auto order = detail::rank_candidates(cands);
-  std::vector<Eigen::VectorXd> oos_ranked;
-  for (const auto o : order) oos_ranked.push_back(oos[o]);
-  const std::size_t sel = detail::choose_candidate(cands, opt, out.message);
-
-  // Equivalence: bootstrap the splits' differences with the selected candidate (their mean).
+  // Equivalence of two candidates: bootstrap the splits' differences (their mean); a is
+  // equivalent to b when the lower α/2 quantile of the mean of a's errors minus b's is ≤ 0.
   const auto K = static_cast<Eigen::Index>(sets.size());
   const int B = opt.equivalence_draws;
   std::vector<std::vector<Eigen::Index>> resample(static_cast<std::size_t>(B));
@@ -187,21 +183,38 @@ PooledSelection select_pooled(std::span<const SeriesView> reps, const process::M
       resample[static_cast<std::size_t>(b)].push_back(
           std::min<Eigen::Index>(static_cast<Eigen::Index>(rng.uniform() * K), K - 1));
   }
+  auto not_worse = [&](const Eigen::VectorXd& diff, double criterion) {
+    std::vector<double> means(static_cast<std::size_t>(B));
+    for (int r = 0; r < B; ++r) {
+      double s = 0;
+      for (const auto k : resample[static_cast<std::size_t>(r)]) s += diff(k);
+      means[static_cast<std::size_t>(r)] = s / static_cast<double>(K);
+    }
+    return detail::percentile(std::move(means), opt.fit.alpha / 2) <=
+           1e-9 * std::max(1.0, std::abs(criterion));
+  };
+  auto equivalent = [&](std::size_t a, std::size_t b) {  // before ranking (unranked indices)
+    return not_worse(oos[a] - oos[b], cands[b].criterion);
+  };
+  // A GM/AR1 standing in for the maximal model's WN or RW (select()).
+  for (const auto& s : detail::stand_ins(cands, maximal, opt.fit.alpha, equivalent)) {
+    auto& c = cands[s.candidate];
+    c.degenerate = true;
+    c.eligible = false;
+    c.message += (c.message.empty() ? "" : "; ") + s.message;
+  }
+
+  const auto order = detail::rank_candidates(cands);
+  const std::size_t sel = detail::choose_candidate(cands, opt, out.message);
+  // Equivalence to the selected candidate (order maps ranks to the unranked oos).
+  const double crit_sel = cands[sel].criterion;
   for (std::size_t i = 0; i < cands.size(); ++i) {
     if (i == sel) {
       cands[i].equivalent = true;
       continue;
     }
     if (!std::isfinite(cands[i].criterion)) continue;
-    const Eigen::VectorXd diff = oos_ranked[i] - oos_ranked[sel];
-    std::vector<double> means(static_cast<std::size_t>(B));
-    for (int b = 0; b < B; ++b) {
-      double s = 0;
-      for (const auto k : resample[static_cast<std::size_t>(b)]) s += diff(k);
-      means[static_cast<std::size_t>(b)] = s / static_cast<double>(K);
-    }
-    cands[i].equivalent = detail::percentile(std::move(means), opt.fit.alpha / 2) <=
-                          1e-9 * std::max(1.0, std::abs(cands[sel].criterion));
+    cands[i].equivalent = not_worse(oos[order[i]] - oos[order[sel]], crit_sel);
   }
   out.timings.candidates = seconds_since(t0);
   out.candidates = std::move(cands);

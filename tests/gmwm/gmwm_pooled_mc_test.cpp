@@ -15,6 +15,7 @@
 //     replicate); the power itself is reported.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
@@ -42,12 +43,13 @@ int replicate_sets() {
   return e ? std::max(1, std::atoi(e)) : kR;
 }
 
-latent::gmwm::PooledFit run_set(bool odd, int set) {
+// One set: replicate 3 from `odd` (nullptr: all from the truth), seeds base + 100·set + replicate.
+latent::gmwm::PooledFit run_set(const char* odd, std::uint64_t base, int set) {
   std::vector<std::vector<double>> data;
   std::vector<latent::SeriesView> views;
   for (std::size_t i = 0; i < 6; ++i) {
-    const char* truth = odd && i == 2 ? kOdd : kTruth;
-    const std::uint64_t seed = (odd ? 520000u : 120000u) + 100u * set + i;
+    const char* truth = odd && i == 2 ? odd : kTruth;
+    const std::uint64_t seed = base + 100u * static_cast<std::uint64_t>(set) + i;
     data.push_back(latent::testing::simulate(truth, kLengths[i], seed));
   }
   for (const auto& d : data) {
@@ -60,6 +62,9 @@ latent::gmwm::PooledFit run_set(bool odd, int set) {
   o.stationarity_replicates = 19;
   o.fit.seed = static_cast<std::uint64_t>(set);
   return latent::gmwm::fit_pooled(views, Model::parse("WN+AR1+RW"), o);
+}
+latent::gmwm::PooledFit run_set(bool odd, int set) {
+  return odd ? run_set(kOdd, 520000u, set) : run_set(nullptr, 120000u, set);
 }
 
 TEST(GmwmPooledMc, IntervalsCoverAndTheStationarityTestHoldsItsLevel) {
@@ -105,6 +110,51 @@ TEST(GmwmPooledMc, IntervalsCoverAndTheStationarityTestHoldsItsLevel) {
     std::ofstream out(f);
     out << md.str();
   }
+}
+
+// The power curve of the near-stationarity test against smaller differences in one replicate
+// (replicate 3's WN σ², AR1 σ² or RW γ² times a factor), R sets each, seeds 900000 + 10⁵·row +
+// 100·set + replicate. A study, not a CI check: it runs when LATENT_POOLED_MC_POWER_TABLE=<file>
+// is set (scripts/selection_study.sh) and writes the table there; it asserts only that the power
+// grows with the difference (each row's count at least the previous row's of the same parameter
+// minus a binomial allowance: 3 standard deviations of the difference of two counts).
+TEST(GmwmPooledMc, PowerAgainstSmallDifferences) {
+  const char* file = std::getenv("LATENT_POOLED_MC_POWER_TABLE");
+  if (!file) GTEST_SKIP() << "set LATENT_POOLED_MC_POWER_TABLE=<file> to run the power study";
+  const int R = replicate_sets();
+  struct Row {
+    const char* what;
+    const char* odd;
+  };
+  const Row rows[] = {
+      {"WN σ² × 1.05", "WN(1.05)+AR1(phi=0.9,sigma2=0.1)+RW(1e-4)"},
+      {"WN σ² × 1.1", "WN(1.1)+AR1(phi=0.9,sigma2=0.1)+RW(1e-4)"},
+      {"WN σ² × 1.2", "WN(1.2)+AR1(phi=0.9,sigma2=0.1)+RW(1e-4)"},
+      {"AR1 σ² × 1.2", "WN(1)+AR1(phi=0.9,sigma2=0.12)+RW(1e-4)"},
+      {"AR1 σ² × 1.5", "WN(1)+AR1(phi=0.9,sigma2=0.15)+RW(1e-4)"},
+      {"RW γ² × 1.5", "WN(1)+AR1(phi=0.9,sigma2=0.1)+RW(1.5e-4)"},
+      {"RW γ² × 2", "WN(1)+AR1(phi=0.9,sigma2=0.1)+RW(2e-4)"},
+  };
+  std::ostringstream md;
+  md << "| replicate 3 differs by | sets | rejections at α = 0.05 | power |\n|---|---|---|---|\n";
+  int previous = -1;
+  std::string previous_kind;
+  for (std::size_t k = 0; k < std::size(rows); ++k) {
+    int rejected = 0;
+    for (int set = 0; set < R; ++set)
+      rejected += run_set(rows[k].odd, 900000u + 100000u * k, set).stationarity.rejected;
+    md << "| " << rows[k].what << " | " << R << " | " << rejected << " | "
+       << static_cast<double>(rejected) / R << " |\n";
+    const std::string kind = std::string(rows[k].what).substr(0, 3);
+    if (kind == previous_kind) {
+      // Var(a − b) ≤ R/2 for two independent binomial counts (p(1 − p) ≤ 1/4 each).
+      EXPECT_GE(rejected, previous - 3.0 * std::sqrt(R / 2.0)) << rows[k].what;
+    }
+    previous = rejected;
+    previous_kind = kind;
+  }
+  std::cout << md.str();
+  std::ofstream(file) << md.str();
 }
 
 }  // namespace

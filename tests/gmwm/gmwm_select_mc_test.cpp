@@ -14,12 +14,13 @@
 // components).
 //
 // Assertions:
-//  1. At N = 1e6 the underfit count of smallest-adequate (both maximal models) and of WVIC with
-//     the right-sized maximal model is at most binomial_upper(R, 0.02, 0.01/12): the issue's "at
-//     most 2 %" as a one-sided exact binomial test with a 1 % family-wise false-alarm rate over
-//     the 12 cells of the requirement (R = 20: ≤ 3 of 20; R = 100: ≤ 7 of 100). WVIC from a
-//     too-big maximal model does not meet it (a spare GM/AR1 standing in for the WN or the RW,
-//     10–30 % at R = 10): reported in the table, not asserted; docs/validation.md.
+//  1. At N = 1e6 the underfit count of each criterion from each maximal model is at most
+//     binomial_upper(R, 0.02, 0.01/12): the issue's "at most 2 %" as a one-sided exact binomial
+//     test with a 1 % family-wise false-alarm rate over the 12 cells of the requirement (R = 20:
+//     ≤ 3 of 20; R = 100: ≤ 7 of 100). Before the stand-in rule (docs/gmwm.md) WVIC from a too-big
+//     maximal model took a spare GM/AR1 standing in for the WN or the RW in 15–26 % of the series.
+// LATENT_SELECT_MC_VERBOSE=1 prints, for every WVIC underfit, the top of its ranking and the
+// truth's candidate (rank, eligibility, J-test, messages).
 //  2. (AsymptoticAndBootstrapOptimismAgree) The asymptotic optimism agrees with the bootstrap
 //     optimism (B = 100 series per replicate) of the truth's candidate in the right-sized ranking,
 //     at N = 2e5, max(5, R/2) series per truth: their mean paired difference lies within 4
@@ -130,7 +131,27 @@ TEST(GmwmSelectMc, UnderfitIsRareAtLargeN) {
           cell.seconds +=
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           ++cell.n;
-          ++cell.counts[0][classify(s.candidates[s.selected].model, truth)];
+          const Outcome outcome = classify(s.candidates[s.selected].model, truth);
+          ++cell.counts[0][outcome];
+          if (outcome == underfit && std::getenv("LATENT_SELECT_MC_VERBOSE")) {
+            // Which candidate took the truth's place, and why the truth's was not chosen.
+            const auto& sel = s.candidates[s.selected];
+            std::cerr << kTruths[t].label << " N " << N << " seed " << seed_of(t, ni, r) << " "
+                      << maximal << ": selected " << sel.model.to_string() << " (" << sel.message
+                      << ")\n";
+            for (const auto& c : s.candidates)
+              if (c.rank <= 8)
+                std::cerr << "  rank " << c.rank << " " << c.text << ": " << c.parameters
+                          << " parameters, " << latent::to_string(c.status) << ", eligible "
+                          << c.eligible << ", J p " << c.j_test.p_value << " (" << c.message
+                          << ")\n";
+            for (const auto& c : s.candidates)
+              if (latent::gmwm::structure_key(c.model) == latent::gmwm::structure_key(truth))
+                std::cerr << "  truth's candidate: rank " << c.rank << ", eligible " << c.eligible
+                          << ", " << latent::to_string(c.status) << ", WVIC − "
+                          << "selected's " << c.criterion - sel.criterion << ", equivalent "
+                          << c.equivalent << " (" << c.message << ")\n";
+          }
           SelectOptions sa = o;
           sa.criterion = Criterion::smallest_adequate;
           std::string msg;
@@ -153,11 +174,7 @@ TEST(GmwmSelectMc, UnderfitIsRareAtLargeN) {
             << (c ? "smallest-adequate" : "wvic") << " | " << pct(cell.counts[c][exact], cell.n)
             << " | " << pct(cell.counts[c][underfit], cell.n) << " | "
             << pct(cell.counts[c][overfit], cell.n) << " | " << cell.seconds / cell.n << " |\n";
-      bool right = false;
-      for (const auto& tr : kTruths) right |= label == tr.label && maximal == tr.right;
-      // WVIC from a too-big maximal model is reported, not asserted: it takes a spare GM/AR1
-      // that stands in for a true WN or RW (docs/validation.md; issue 11 stays open on it).
-      if (n == "1000000" && (c == 1 || right)) {
+      if (n == "1000000") {
         EXPECT_LE(cell.counts[c][underfit], bound)
             << key << " " << (c ? "smallest-adequate" : "wvic") << ": " << cell.counts[c][underfit]
             << " of " << cell.n << " underfit (bound " << bound << ")";

@@ -14,6 +14,7 @@
 
 #include "gmwm/degeneracy.hpp"
 #include "gmwm/optimism.hpp"
+#include "gmwm/select_internal.hpp"
 #include "gmwm_test_util.hpp"
 #include "latent/core/error.hpp"
 #include "latent/gmwm/fit.hpp"
@@ -197,6 +198,84 @@ TEST(GmwmSelect, ASlowGmIsARandomWalkOverTheScalesAGmWithItsKneeInsideIsNot) {
   EXPECT_LE(slow.max_deviation, detail::kWhiteNoiseDeviation);
   auto knee = process::Model::parse("GM(beta=1e-3,sigma2_gm=1)");
   EXPECT_GT(detail::random_walk_equivalent(knee[0], taus, se).max_deviation, 10.0);
+}
+
+TEST(GmwmSelect, AGmStandingInForTheWhiteNoiseOrTheRandomWalkIsFound) {
+  // detail::stand_ins on hand-made candidates (fitted values, 1 Hz): the fastest GM/AR1 is paired
+  // with the candidate that has a WN in its place, the slowest with the one that has a RW there,
+  // only when the maximal model has that WN/RW and the candidate lacks it, and only when the
+  // smaller candidate is equivalent (here: a table of which pairs are).
+  auto cand = [](const std::string& text, Status status = Status::ok) {
+    Candidate c;
+    c.status = status;
+    const bool eligible = status == Status::ok;
+    c.model = process::Model::parse(text);
+    c.model.set_rate_hz(1.0);
+    c.text = structure_key(c.model);  // as select() writes it: the structure only
+    c.eligible = eligible;
+    c.criterion = 1.0;
+    return c;
+  };
+  const auto maximal = process::Model::parse("WN+2*AR1+RW");
+  std::vector<Candidate> c = {
+      cand("AR1(phi=0.02,sigma2=1)+AR1(phi=0.9,sigma2=0.1)+RW(1e-4)"),  // 0: fast AR1 for the WN
+      cand("WN(1)+AR1(phi=0.9,sigma2=0.1)+RW(1e-4)"),                   // 1: the truth
+      cand("WN(1)+AR1(phi=0.9,sigma2=0.1)+AR1(phi=0.9999,sigma2=1)"),   // 2: slow AR1 for the RW
+      cand("WN(1)+AR1(phi=0.9,sigma2=0.1)+AR1(phi=0.95,sigma2=1)"),     // 3: the same, not equiv.
+      cand("WN(1)+AR1(phi=0.9,sigma2=0.1)"),                            // 4
+      cand("AR1(phi=0.5,sigma2=1)+RW(1e-4)"),                           // 5: its WN twin failed
+      cand("WN(1)+RW(1e-4)", Status::not_converged),                    // 6
+  };
+  const std::set<std::pair<std::size_t, std::size_t>> equiv = {{1, 0}, {1, 2}, {6, 5}};
+  std::vector<std::pair<std::size_t, std::size_t>> asked;
+  auto table = [&](std::size_t a, std::size_t b) {
+    asked.emplace_back(a, b);
+    return equiv.count({a, b}) > 0;
+  };
+  const auto found = detail::stand_ins(c, maximal, 0.05, table);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0].candidate, 0u);
+  EXPECT_EQ(found[0].smaller, 1u);
+  EXPECT_THAT(found[0].message, HasSubstr("AR1[1] stands in for a WN"));
+  EXPECT_THAT(found[0].message, HasSubstr("(" + c[1].text + ", one parameter fewer)"));
+  EXPECT_EQ(found[1].candidate, 2u);
+  EXPECT_EQ(found[1].smaller, 1u);
+  EXPECT_THAT(found[1].message, HasSubstr("AR1[2] stands in for a RW"));
+  // Candidate 3 was compared with the truth (its slowest AR1, φ 0.95, for the RW) and is not
+  // equivalent. The twin of 5 (a WN for its AR1) and of 4 (a RW for its AR1) is 6, whose fit
+  // failed, so neither was compared; 1 and 6 lack nothing.
+  const std::vector<std::pair<std::size_t, std::size_t>> expected = {{1, 0}, {1, 2}, {1, 3}};
+  EXPECT_EQ(asked, expected);
+  // A smaller candidate that passes its J-test is enough: 3 is a stand-in too, and no pair with
+  // candidate 1 needs the equivalence test; at p = 0.04 < α it is not enough.
+  c[1].j_test.computed = true;
+  c[1].j_test.p_value = 0.5;
+  asked.clear();
+  const auto adequate = detail::stand_ins(c, maximal, 0.05, table);
+  ASSERT_EQ(adequate.size(), 3u);
+  EXPECT_EQ(adequate[2].candidate, 3u);
+  EXPECT_THAT(adequate[2].message, HasSubstr("passes the J-test (p = 0.5)"));
+  EXPECT_TRUE(asked.empty());
+  c[1].j_test.p_value = 0.04;
+  EXPECT_EQ(detail::stand_ins(c, maximal, 0.05, table).size(), 2u);
+  c[1].j_test = JTest{};
+  // A smaller candidate that is degenerate (at a bound, not eligible) still counts: 5 is compared
+  // with 6 now (and 4 too), and 6 is not itself checked.
+  c[6].status = Status::at_bound;
+  asked.clear();
+  const auto degenerate_twin = detail::stand_ins(c, maximal, 0.05, table);
+  ASSERT_EQ(degenerate_twin.size(), 3u);
+  EXPECT_EQ(degenerate_twin[2].candidate, 5u);
+  EXPECT_EQ(degenerate_twin[2].smaller, 6u);
+  const std::vector<std::pair<std::size_t, std::size_t>> with_six = {
+      {1, 0}, {1, 2}, {1, 3}, {6, 4}, {6, 5}};
+  EXPECT_EQ(asked, with_six);
+  c[6].status = Status::not_converged;
+  // A maximal model without a RW: no RW stand-in.
+  EXPECT_EQ(detail::stand_ins(c, process::Model::parse("WN+2*AR1"), 0.05,
+                              [](std::size_t, std::size_t) { return true; })
+                .size(),
+            1u);
 }
 
 TEST(GmwmSelect, SaysWhenTheMaximalModelMissesTheData) {
