@@ -13,6 +13,7 @@ option(LATENT_BUILD_TESTS "Build the unit tests" ON)
 option(LATENT_BUILD_BENCH "Build the benchmarks" OFF)
 option(LATENT_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(LATENT_BUILD_EXAMPLES "Build the examples" ON)
+option(LATENT_BUILD_PYTHON "Build the Python package (pybind11, Debian's /usr/bin/python3)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
@@ -111,6 +112,10 @@ endif()
 # it ran alone at the end of the build while the other core idled.
 if(LATENT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(LATENT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(LATENT_BUILD_EXAMPLES)

@@ -1,0 +1,503 @@
+"""latent: Allan and Haar wavelet variance, latent noise models and their GMWM estimation.
+
+The functions take a series as any 1-D float64/float32/integer array, a list or a pandas Series,
+with its sampling rate in Hz; they return NumPy arrays and small result objects with
+``to_dict()``, a readable ``repr`` and an HTML table in notebooks. The computations run in the
+C++ library without the GIL (other Python threads keep running, and several threads can compute
+at once). Bad input raises ``ValueError`` and a failed estimation ``latent.EstimationError``, with
+the messages of the ``latent`` command-line tool. See ``help(latent.fit)`` and the type stubs
+(``__init__.pyi``) for units.
+"""
+
+from __future__ import annotations
+
+import html as _html
+import math as _math
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from . import _latent
+from ._latent import EstimationError, Model
+
+__all__ = [
+    "AllanResult",
+    "EstimationError",
+    "FitResult",
+    "Model",
+    "Selection",
+    "WaveletVarianceResult",
+    "allan",
+    "fit",
+    "select",
+    "simulate",
+    "wavelet_variance",
+]
+
+__version__ = "0.1.0"
+
+Model.__module__ = __name__  # shown (and pickled) as latent.Model
+
+#: The statistics ``allan(kind=...)`` computes: the names of ``latent allan --type``.
+ALLAN_KINDS = tuple(_latent.ALLAN_KINDS)
+
+
+# ---------------------------------------------------------------------------------------------
+# Inputs
+
+
+def _as_series(x: Any, what: str = "x") -> np.ndarray:
+    """A 1-D C-contiguous float64 array of `x`: `x` itself when it already is one (no copy)."""
+    if isinstance(x, np.ndarray) and x.dtype == np.float64 and x.ndim == 1 and x.flags.c_contiguous:
+        return x
+    if isinstance(x, (str, bytes)):
+        raise ValueError(f"{what}: a string; expected a 1-D series of numbers")
+    a = np.asarray(x)  # a pandas Series gives its values (a view when it holds float64)
+    if a.dtype.kind == "O":  # lists with None, pandas nullable dtypes, ...
+        try:
+            a = a.astype(np.float64)
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"{what}: cannot read the values as numbers ({e})") from None
+    if a.dtype.kind not in "fiu":
+        raise ValueError(f"{what}: dtype {a.dtype}; expected real numbers (float or integer)")
+    if a.ndim != 1:
+        raise ValueError(f"{what}: shape {a.shape}; expected a 1-D series (one column)")
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _as_model(model: Any, rate: float, what: str = "model") -> Model:
+    if isinstance(model, Model):
+        return model
+    if isinstance(model, str):
+        return Model(model, rate=float(rate))
+    raise TypeError(f"{what}: {type(model).__name__}; expected latent.Model or model text")
+
+
+def _as_seed(seed: Any) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise ValueError(f"seed = {seed!r}: expected an integer in 0 … 2^64−1")
+    seed = int(seed)
+    if not 0 <= seed < 2**64:
+        raise ValueError(f"seed = {seed}: expected an integer in 0 … 2^64−1")
+    return seed
+
+
+def _levels(levels: Any) -> tuple:
+    """(levels to compute, first, last) from None, B (fit levels 1..B) or (A, B) (1-based)."""
+    if levels is None:
+        return 0, 1, 0
+    if isinstance(levels, (int, np.integer)) and not isinstance(levels, bool):
+        first, last = 1, int(levels)
+    else:
+        try:
+            first, last = (int(v) for v in levels)
+        except (TypeError, ValueError):
+            raise ValueError(f"levels = {levels!r}: expected B or (A, B), 1 ≤ A ≤ B") from None
+    if first < 1 or last < first:
+        raise ValueError(f"levels = {levels!r}: expected B or (A, B) with 1 ≤ A ≤ B (1-based)")
+    return 0, first, last
+
+
+# ---------------------------------------------------------------------------------------------
+# Result objects
+
+
+def _fmt(v: Any, digits: int = 6) -> str:
+    if isinstance(v, (float, np.floating)):
+        return "-" if _math.isnan(v) else f"{v:.{digits}g}"
+    return str(v)
+
+
+def _table_html(head: List[str], rows: List[List[Any]], caption: str = "") -> str:
+    cap = f"<caption>{_html.escape(caption)}</caption>" if caption else ""
+    th = "".join(f"<th>{_html.escape(h)}</th>" for h in head)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{_html.escape(_fmt(c))}</td>" for c in r) + "</tr>" for r in rows
+    )
+    return f"<table>{cap}<thead><tr>{th}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def _table_text(head: List[str], rows: List[List[Any]]) -> str:
+    cells = [head] + [[_fmt(c) for c in r] for r in rows]
+    widths = [max(len(r[k]) for r in cells) for k in range(len(head))]
+    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells)
+
+
+def _plain(v: Any) -> Any:
+    """JSON-ready form: arrays as lists, Models as their text, NaN kept (json writes NaN)."""
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, Model):
+        return str(v)
+    if isinstance(v, dict):
+        return {k: _plain(e) for k, e in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(e) for e in v]
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+class _Result:
+    """Attribute access to the fields of one result; to_dict() gives all of them."""
+
+    _fields: tuple = ()
+
+    def __init__(self, d: Dict[str, Any]):
+        for k in self._fields:
+            setattr(self, k, d[k])
+
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field, with arrays as lists and models as text (ready for json.dumps)."""
+        return {k: _plain(getattr(self, k)) for k in self._fields}
+
+
+class AllanResult(_Result):
+    """An Allan-family deviation per cluster size, with EDF χ² intervals (see latent.allan)."""
+
+    _fields = ("kind", "m", "tau", "variance", "adev", "lo", "hi", "edf", "n_terms", "alpha",
+               "n", "rate", "confidence", "intervals", "time_error", "status", "message")
+
+    def to_dataframe(self):
+        """The table (one row per τ) as a pandas DataFrame (needs pandas)."""
+        import pandas as pd
+
+        cols = {k: getattr(self, k) for k in
+                ("m", "tau", "adev", "lo", "hi", "edf", "n_terms", "variance")}
+        if self.alpha is not None:
+            cols["alpha"] = self.alpha
+        return pd.DataFrame(cols)
+
+    def _rows(self):
+        return [[int(m), t, d, lo, hi, e, int(k)] for m, t, d, lo, hi, e, k in
+                zip(self.m, self.tau, self.adev, self.lo, self.hi, self.edf, self.n_terms)]
+
+    _head = ["m", "tau [s]", "dev", "lo", "hi", "edf", "terms"]
+
+    def _title(self) -> str:
+        ci = f", {self.confidence * 100:g} % intervals" if self.intervals else ""
+        return f"{self.kind} deviation, {self.n} samples at {self.rate:g} Hz{ci}"
+
+    def __repr__(self) -> str:
+        status = "" if self.status == "ok" else f"\nstatus: {self.status}: {self.message}"
+        return f"<latent.AllanResult: {self._title()}>{status}\n" + _table_text(
+            self._head, self._rows())
+
+    def _repr_html_(self) -> str:
+        return _table_html(self._head, self._rows(), self._title())
+
+
+class WaveletVarianceResult(_Result):
+    """A Haar wavelet variance per scale, with η₃ χ² intervals (see latent.wavelet_variance)."""
+
+    _fields = ("scale", "tau", "variance", "lo", "hi", "edf", "n_coefficients", "n", "rate",
+               "robust", "efficiency", "tuning_constant", "confidence", "estimator", "status",
+               "message")
+
+    def __init__(self, d: Dict[str, Any]):
+        super().__init__(d)
+        # What a fit adds to its wavelet variance (FitResult.wv).
+        self.fitted = d.get("fitted")
+        self.fitted_components = d.get("fitted_components")
+        self.components = d.get("components")
+
+    def to_dataframe(self):
+        """The table (one row per level) as a pandas DataFrame (needs pandas)."""
+        import pandas as pd
+
+        cols = {k: getattr(self, k) for k in
+                ("scale", "tau", "variance", "lo", "hi", "edf", "n_coefficients")}
+        if self.fitted is not None:
+            cols["fitted"] = self.fitted
+        return pd.DataFrame(cols)
+
+    _head = ["level", "scale", "tau [s]", "variance", "lo", "hi", "coefficients"]
+
+    def _rows(self):
+        return [[j + 1, int(s), t, v, lo, hi, int(c)] for j, (s, t, v, lo, hi, c) in
+                enumerate(zip(self.scale, self.tau, self.variance, self.lo, self.hi,
+                              self.n_coefficients))]
+
+    def _title(self) -> str:
+        return (f"Haar wavelet variance, {self.n} samples at {self.rate:g} Hz, {self.estimator}, "
+                f"{self.confidence * 100:g} % intervals")
+
+    def __repr__(self) -> str:
+        status = "" if self.status == "ok" else f"\nstatus: {self.status}: {self.message}"
+        return f"<latent.WaveletVarianceResult: {self._title()}>{status}\n" + _table_text(
+            self._head, self._rows())
+
+    def _repr_html_(self) -> str:
+        return _table_html(self._head, self._rows(), self._title())
+
+
+class FitResult(_Result):
+    """A GMWM fit (see latent.fit)."""
+
+    _fields = ("status", "message", "model", "params", "engineering", "theta", "covariance",
+               "objective", "j_test", "wv", "first_level", "last_level", "weights", "omega",
+               "wv_covariance", "settings", "rate", "unit", "n", "diagnostics", "timings_s")
+
+    def __init__(self, d: Dict[str, Any]):
+        super().__init__(d)
+        self.wv = WaveletVarianceResult(d["wv"])
+
+    def to_dict(self) -> Dict[str, Any]:
+        out = super().to_dict()
+        out["wv"] = dict(self.wv.to_dict(), fitted=_plain(self.wv.fitted),
+                         fitted_components=_plain(self.wv.fitted_components),
+                         components=list(self.wv.components))
+        return out
+
+    def params_dataframe(self):
+        """The parameter table as a pandas DataFrame (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.params)
+
+    _param_head = ["parameter", "value", "se", "lo", "hi", "unit", "note"]
+    _eng_head = ["component", "quantity", "symbol", "value", "lo", "hi", "unit"]
+
+    def _param_rows(self):
+        return [[p["name"], p["value"], p["se"], p["lo"], p["hi"], p["unit"],
+                 "at bound" if p["at_bound"] else ("" if p["identified"] else "not identified")]
+                for p in self.params]
+
+    def _eng_rows(self):
+        return [[e["component"], e["name"], e["symbol"], e["value"], e["lo"], e["hi"], e["unit"]]
+                for e in self.engineering]
+
+    def _summary(self) -> str:
+        j = self.j_test
+        jt = (f"J-test T = {j['statistic']:.4g} on {j['dof']} dof, p = {j['p_value']:.3g}"
+              if j["computed"] else "J-test not computed")
+        return (f"GMWM fit of {self.model} ({self.n} samples at {self.rate:g} Hz): "
+                f"{self.status}{' (' + self.message + ')' if self.message else ''}; "
+                f"weights {self.weights}, levels {self.first_level}–{self.last_level}, "
+                f"objective {self.objective:.6g}, {jt}")
+
+    def __repr__(self) -> str:
+        return (f"<latent.FitResult: {self._summary()}>\n"
+                + _table_text(self._param_head, self._param_rows()) + "\n\n"
+                + _table_text(self._eng_head, self._eng_rows()))
+
+    def _repr_html_(self) -> str:
+        return (f"<p>{_html.escape(self._summary())}</p>"
+                + _table_html(self._param_head, self._param_rows(), "parameters (per sample)")
+                + _table_html(self._eng_head, self._eng_rows(), "datasheet quantities"))
+
+
+class Selection(_Result):
+    """A model selection (see latent.select): the ranking and the selected model's fit."""
+
+    _fields = ("status", "message", "candidates", "selected", "fit", "omega", "wv_covariance",
+               "settings", "timings_s")
+
+    def __init__(self, d: Dict[str, Any]):
+        super().__init__(d)
+        self.fit = FitResult(d["fit"])
+
+    @property
+    def best(self) -> Dict[str, Any]:
+        """The selected candidate's row of the ranking."""
+        return self.candidates[self.selected]
+
+    def to_dict(self) -> Dict[str, Any]:
+        out = super().to_dict()
+        out["fit"] = self.fit.to_dict()
+        return out
+
+    def to_dataframe(self):
+        """The ranking as a pandas DataFrame (needs pandas; j_test flattened)."""
+        import pandas as pd
+
+        return pd.DataFrame(self._flat())
+
+    def _flat(self):
+        rows = []
+        for c in self.candidates:
+            r = {k: v for k, v in c.items() if k not in ("j_test", "model")}
+            r["model"] = str(c["model"])
+            for k, v in c["j_test"].items():
+                r["j_" + k] = v
+            rows.append(r)
+        return rows
+
+    _head = ["rank", "model", "p", "objective", "optimism", "WVIC", "J p-value", "status",
+             "equivalent", "selected"]
+
+    def _rows(self):
+        return [[c["rank"], c["text"], c["parameters"], c["objective"], c["optimism"],
+                 c["criterion"], c["j_test"]["p_value"] if c["j_test"]["computed"] else "-",
+                 c["status"] + (" (degenerate)" if c["degenerate"] else ""),
+                 "yes" if c["equivalent"] else "", "*" if c["selected"] else ""]
+                for c in self.candidates]
+
+    def _title(self) -> str:
+        return (f"{len(self.candidates)} candidates, criterion {self.settings['criterion']}: "
+                f"selected {self.best['text']}")
+
+    def __repr__(self) -> str:
+        return (f"<latent.Selection: {self._title()}>\n" + _table_text(self._head, self._rows())
+                + "\n\nselected fit: " + repr(self.fit))
+
+    def _repr_html_(self) -> str:
+        return _table_html(self._head, self._rows(), self._title()) + self.fit._repr_html_()
+
+
+# ---------------------------------------------------------------------------------------------
+# Functions
+
+
+def _grid(taus: Any) -> tuple:
+    """(grid, per_decade, m) of the library from the CLI's --taus forms or a sequence of m."""
+    if isinstance(taus, str):
+        if taus in ("octave", "decade", "all"):
+            return taus, 10, []
+        suffix = "-per-decade"
+        if taus.endswith(suffix):
+            k = taus[: -len(suffix)]
+            if k.isdigit() and 1 <= int(k) <= 1000:
+                return "per_decade", int(k), []
+            raise ValueError(f"taus = {taus!r}: N-per-decade takes 1 ≤ N ≤ 1000")
+        raise ValueError(f"taus = {taus!r}: expected 'octave', 'decade', 'all', 'N-per-decade' "
+                         "(e.g. '10-per-decade') or a sequence of cluster sizes (e.g. [1, 2, 5])")
+    m = np.asarray(taus)
+    if m.ndim != 1 or m.size == 0 or m.dtype.kind not in "iu":
+        raise ValueError(f"taus = {taus!r}: expected a non-empty sequence of integer cluster sizes")
+    if (m < 1).any():
+        raise ValueError(f"taus = {taus!r}: cluster sizes must be ≥ 1")
+    return "explicit", 10, [int(v) for v in m]
+
+
+def allan(x: Any, rate: float, kind: str = "overlapping", taus: Any = "octave", ci: bool = True,
+          *, confidence: float = 0.95, data: str = "rate",
+          noise_alpha: Optional[int] = None) -> AllanResult:
+    series = _as_series(x)
+    if data not in ("rate", "phase"):
+        raise ValueError(f"data = {data!r}: expected 'rate' (rate / fractional frequency samples) "
+                         "or 'phase' (time error in seconds)")
+    grid, per_decade, m = _grid(taus)
+    d = _latent.allan(series, float(rate), kind, grid, per_decade, m, bool(ci), float(confidence),
+                      data == "phase", noise_alpha)
+    r = AllanResult(d)
+    if r.status == "numerical_failure":  # the CLI's exit 3
+        err = EstimationError(r.message)
+        err.result = r
+        raise err
+    return r
+
+
+def wavelet_variance(x: Any, rate: float, robust: bool = False, *, efficiency: float = 0.6,
+                     levels: Optional[int] = None,
+                     confidence: float = 0.95) -> WaveletVarianceResult:
+    series = _as_series(x)
+    d = _latent.wavelet_variance(series, float(rate), bool(robust), float(efficiency),
+                                 0 if levels is None else int(levels), float(confidence))
+    r = WaveletVarianceResult(d)
+    if r.status == "numerical_failure":  # the CLI's exit 3
+        err = EstimationError(r.message)
+        err.result = r
+        raise err
+    return r
+
+
+def simulate(model: Any, n: int, rate: Optional[float] = None, seed: int = 1) -> np.ndarray:
+    m = _as_model(model, 1.0 if rate is None else rate)
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+        raise ValueError(f"n = {n!r}: expected an integer number of samples ≥ 1")
+    if not 1 <= int(n) < 2**63:
+        raise ValueError(f"n = {n}: expected a number of samples ≥ 1")
+    return _latent.simulate(m, int(n), float(m.rate if rate is None else rate), _as_seed(seed))
+
+
+def _fit_args(weights, ci, confidence, robust, efficiency, levels, bootstrap_replicates, seed,
+              imu_constraints, use_start, max_iterations, threads, unit):
+    a = _latent._FitArgs()
+    a.weights = str(weights).replace("_", "-")
+    a.ci = "none" if ci is None or ci is False else str(ci)
+    a.confidence = float(confidence)
+    a.robust = bool(robust)
+    a.efficiency = float(efficiency)
+    a.levels, a.first_level, a.last_level = _levels(levels)
+    a.bootstrap_replicates = int(bootstrap_replicates)
+    a.seed = _as_seed(seed)
+    a.imu_constraints = bool(imu_constraints)
+    a.use_start = bool(use_start)
+    a.max_iterations = int(max_iterations)
+    a.threads = int(threads)
+    a.unit = str(unit)
+    return a
+
+
+def _failed(status: str) -> bool:
+    # The statuses for which `latent fit` exits 3 (writes no file).
+    return status in ("not_converged", "numerical_failure")
+
+
+def fit(x: Any, model: Any, rate: float, weights: str = "diagonal", ci: Any = "asymptotic", *,
+        confidence: float = 0.95, robust: bool = False, efficiency: float = 0.6,
+        levels: Any = None, bootstrap_replicates: int = 100, seed: int = 1,
+        imu_constraints: bool = False, use_start: bool = False, max_iterations: int = 500,
+        threads: int = 0, unit: str = "") -> FitResult:
+    series = _as_series(x)
+    m = _as_model(model, rate)
+    a = _fit_args(weights, ci, confidence, robust, efficiency, levels, bootstrap_replicates, seed,
+                  imu_constraints, use_start, max_iterations, threads, unit)
+    r = FitResult(_latent.fit(series, m, float(rate), a))
+    if _failed(r.status):
+        err = EstimationError(f"{r.status} ({r.message})" if r.message else r.status)
+        err.result = r
+        raise err
+    return r
+
+
+def select(x: Any, maximal: Any, rate: float, criterion: str = "wvic", *,
+           optimism: str = "asymptotic", optimism_replicates: int = 100,
+           weights: str = "diagonal", ci: Any = "asymptotic", confidence: float = 0.95,
+           robust: bool = False, efficiency: float = 0.6, levels: Any = None,
+           bootstrap_replicates: int = 100, seed: int = 1, imu_constraints: bool = False,
+           max_iterations: int = 500, threads: int = 0, unit: str = "") -> Selection:
+    series = _as_series(x)
+    m = _as_model(maximal, rate, "maximal")
+    a = _fit_args(weights, ci, confidence, robust, efficiency, levels, bootstrap_replicates, seed,
+                  imu_constraints, False, max_iterations, threads, unit)
+    s = Selection(_latent.select(series, m, float(rate), a, str(criterion).replace("_", "-"),
+                                 str(optimism), int(optimism_replicates)))
+    if _failed(s.fit.status):
+        f = s.fit
+        err = EstimationError(f"selected {s.best['text']}: {f.status}"
+                              + (f" ({f.message})" if f.message else ""))
+        err.result = s
+        raise err
+    return s
+
+
+# The reference text lives once, in the stubs (__init__.pyi); help() reads __doc__, so the
+# docstrings of the stubs' functions, classes and methods are copied onto the objects here.
+def _copy_docs() -> None:
+    import ast
+    import pathlib
+
+    def set_doc(obj: Any, doc: Optional[str]) -> None:
+        if obj is not None and doc:
+            try:
+                obj.__doc__ = doc
+            except (AttributeError, TypeError):  # compiled methods keep pybind11's signature
+                pass
+
+    try:
+        tree = ast.parse(pathlib.Path(__file__).with_name("__init__.pyi").read_text("utf-8"))
+    except OSError:
+        return
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and node.name in globals():
+            obj = globals()[node.name]
+            set_doc(obj, ast.get_docstring(node))
+            if isinstance(node, ast.ClassDef):
+                for sub in node.body:
+                    if isinstance(sub, ast.FunctionDef):
+                        set_doc(obj.__dict__.get(sub.name), ast.get_docstring(sub))
+
+
+_copy_docs()

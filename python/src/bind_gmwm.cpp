@@ -1,0 +1,328 @@
+// latent.fit and latent.select (the gmwm module).
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <pybind11/stl.h>
+
+#include "common.hpp"
+#include "latent/core/error.hpp"
+#include "latent/core/series.hpp"
+#include "latent/gmwm/fit.hpp"
+#include "latent/gmwm/select.hpp"
+#include "latent/process/model.hpp"
+
+namespace latent::python {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The names of `latent fit --weights` / `--ci` (gmwm_args.cpp), so that a script can pass the
+// same words to both.
+gmwm::Weights parse_weights(const std::string& s) {
+  static const std::pair<const char*, gmwm::Weights> names[] = {
+      {"diagonal", gmwm::Weights::diagonal},
+      {"diagonal-ci-width", gmwm::Weights::diagonal_ci_width},
+      {"diagonal-eta3", gmwm::Weights::diagonal_eta3},
+      {"optimal", gmwm::Weights::optimal},
+      {"bootstrap", gmwm::Weights::bootstrap},
+      {"identity", gmwm::Weights::identity},
+  };
+  for (const auto& [name, w] : names)
+    if (s == name) return w;
+  throw InvalidArgument("weights = '" + s +
+                        "': expected diagonal, diagonal-ci-width, diagonal-eta3, optimal, "
+                        "bootstrap or identity");
+}
+
+gmwm::Intervals parse_intervals(const std::string& s) {
+  if (s == "asymptotic") return gmwm::Intervals::asymptotic;
+  if (s == "bootstrap") return gmwm::Intervals::bootstrap;
+  if (s == "none") return gmwm::Intervals::none;
+  throw InvalidArgument("ci = '" + s + "': expected asymptotic, bootstrap or none");
+}
+
+// The GMWM settings latent.fit and latent.select share (the CLI's GmwmArgs).
+struct FitArgs {
+  std::string weights = "diagonal";
+  std::string ci = "asymptotic";
+  double confidence = 0.95;
+  bool robust = false;
+  double efficiency = 0.6;
+  int levels = 0;
+  int first_level = 1;
+  int last_level = 0;
+  int bootstrap_replicates = 100;
+  std::uint64_t seed = 1;
+  bool imu_constraints = false;
+  bool use_start = false;
+  int max_iterations = 500;
+  int threads = 0;
+  std::string unit;
+};
+
+gmwm::Options options(const FitArgs& a) {
+  if (!(a.confidence > 0.0 && a.confidence < 1.0))
+    throw InvalidArgument("confidence = " + std::to_string(a.confidence) +
+                          ": expected a value in (0, 1)");
+  gmwm::Options o;
+  o.weights = parse_weights(a.weights);
+  o.ci = parse_intervals(a.ci);
+  o.alpha = 1.0 - a.confidence;
+  o.robust = a.robust;
+  o.efficiency = a.efficiency;
+  o.levels = a.levels;
+  o.first_level = a.first_level;
+  o.last_level = a.last_level;
+  o.bootstrap_replicates = a.bootstrap_replicates;
+  o.seed = a.seed;
+  o.imu_constraints = a.imu_constraints;
+  o.use_start = a.use_start;
+  o.max_iterations = a.max_iterations;
+  o.threads = a.threads;
+  return o;
+}
+
+// "WN", "GM[1]", "GM[2]": a component's code, with its rank where the code repeats.
+std::vector<std::string> component_labels(const process::Model& m) {
+  std::map<std::string, int> count, seen;
+  for (std::size_t k = 0; k < m.size(); ++k) ++count[std::string(m[k].code())];
+  std::vector<std::string> labels;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const std::string code(m[k].code());
+    labels.push_back(count[code] > 1 ? code + "[" + std::to_string(++seen[code]) + "]" : code);
+  }
+  return labels;
+}
+
+// A parameter's unit with the signal unit in place of ◇, as the CLI prints it: "(rad/s)²" for
+// "◇²" and "rad/s", "unit²" when the signal unit is unknown.
+std::string parameter_unit(std::string u, const std::string& signal) {
+  const std::string mark = "◇";
+  const std::string rep = signal.empty()                          ? std::string("unit")
+                          : signal.find('/') != std::string::npos ? "(" + signal + ")"
+                                                                  : signal;
+  for (auto p = u.find(mark); p != std::string::npos; p = u.find(mark, p + rep.size()))
+    u.replace(p, mark.size(), rep);
+  return u;
+}
+
+std::vector<std::string> parameter_units(const process::Model& m, const std::string& signal) {
+  std::vector<std::string> units;
+  for (std::size_t k = 0; k < m.size(); ++k)
+    for (const auto& info : m[k].parameter_info())
+      units.push_back(parameter_unit(info.unit, signal));
+  return units;
+}
+
+py::dict j_test_dict(const gmwm::JTest& t) {
+  py::dict d;
+  d["computed"] = t.computed;
+  d["statistic"] = t.statistic;
+  d["dof"] = t.dof;
+  d["p_value"] = t.p_value;
+  return d;
+}
+
+py::dict fit_dict(const gmwm::Fit& f) {
+  const bool ci = f.settings.ci != gmwm::Intervals::none;
+  py::dict d;
+  d["status"] = std::string(to_string(f.status));
+  d["message"] = f.message;
+  process::Model model(f.model);
+  model.set_rate_hz(f.rate_hz);
+  d["model"] = py::cast(std::move(model));
+  const auto units = parameter_units(f.model, f.unit);
+  py::list params;
+  for (std::size_t k = 0; k < f.parameters.size(); ++k) {
+    const auto& p = f.parameters[k];
+    py::dict e;
+    e["name"] = p.name;
+    e["unit"] = k < units.size() ? units[k] : p.unit;
+    e["value"] = p.value;
+    e["se"] = ci ? p.se : kNaN;
+    e["lo"] = ci ? p.ci_low : kNaN;
+    e["hi"] = ci ? p.ci_high : kNaN;
+    e["at_bound"] = p.at_bound;
+    e["identified"] = p.identified;
+    e["interval"] = ci ? (p.profile ? "profile" : "wald") : "none";
+    params.append(e);
+  }
+  d["params"] = params;
+  const auto labels = component_labels(f.model);
+  py::list eng;
+  for (const auto& e : f.engineering) {
+    py::dict o;
+    o["component"] = e.component < labels.size() ? labels[e.component] : std::string("?");
+    o["name"] = e.name;
+    o["symbol"] = e.symbol;
+    o["unit"] = e.unit;
+    o["value"] = e.value;
+    o["se"] = ci ? e.se : kNaN;
+    o["lo"] = ci ? e.ci_low : kNaN;
+    o["hi"] = ci ? e.ci_high : kNaN;
+    eng.append(o);
+  }
+  d["engineering"] = eng;
+  d["theta"] = to_numpy(f.theta);
+  d["covariance"] = to_numpy(f.covariance);
+  d["objective"] = f.objective;
+  d["j_test"] = j_test_dict(f.j_test);
+  py::dict wv = wavelet_variance_dict(f.wv);
+  wv["fitted"] = to_numpy(f.fitted_wv);
+  wv["fitted_components"] = to_numpy(f.fitted_wv_components);
+  wv["components"] = labels;
+  d["wv"] = wv;
+  d["first_level"] = f.first_level;
+  d["last_level"] = f.last_level;
+  d["weights"] = std::string(gmwm::to_string(f.omega_kind));
+  d["omega"] = to_numpy(f.omega);
+  d["wv_covariance"] = to_numpy(f.wv_covariance);
+  py::dict settings;
+  settings["weights"] = std::string(gmwm::to_string(f.settings.weights));
+  settings["ci"] = std::string(gmwm::to_string(f.settings.ci));
+  settings["bootstrap_replicates"] = f.settings.bootstrap_replicates;
+  settings["confidence"] = 1.0 - f.settings.alpha;
+  settings["robust"] = f.settings.robust;
+  settings["efficiency"] = f.settings.efficiency;
+  settings["imu_constraints"] = f.settings.imu_constraints;
+  settings["seed"] = f.seed;
+  d["settings"] = settings;
+  d["rate"] = f.rate_hz;
+  d["unit"] = f.unit;
+  d["n"] = f.wv.n;
+  py::dict diag;
+  diag["iterations"] = f.diagnostics.iterations;
+  diag["starts_tried"] = f.diagnostics.starts_tried;
+  diag["start_objective"] = f.diagnostics.start_objective;
+  diag["termination"] = f.diagnostics.termination;
+  diag["omega_condition"] = f.diagnostics.omega_condition;
+  diag["omega_regularised"] = f.diagnostics.omega_regularised;
+  d["diagnostics"] = diag;
+  py::dict t;
+  t["wavelet_variance"] = f.timings.wavelet_variance;
+  t["starting_values"] = f.timings.starting_values;
+  t["optimise"] = f.timings.optimise;
+  t["weights"] = f.timings.weights;
+  t["inference"] = f.timings.inference;
+  t["total"] = f.timings.total;
+  d["timings_s"] = t;
+  return d;
+}
+
+py::dict fit(const InputArray& x, const process::Model& model, double rate_hz, const FitArgs& a) {
+  const auto s = samples_of(x, "x");
+  require_valid_rate(rate_hz, "rate");
+  const gmwm::Options opt = options(a);
+  const process::Model m(model);  // our copy: another thread may change `model` meanwhile
+  const std::string unit = a.unit;
+  gmwm::Fit f;
+  {
+    py::gil_scoped_release unlocked;
+    f = gmwm::fit(SeriesView{s, rate_hz, unit, "x"}, m, opt);
+  }
+  return fit_dict(f);
+}
+
+py::dict select(const InputArray& x, const process::Model& maximal, double rate_hz,
+                const FitArgs& a, const std::string& criterion, const std::string& optimism,
+                int optimism_replicates) {
+  const auto s = samples_of(x, "x");
+  require_valid_rate(rate_hz, "rate");
+  gmwm::SelectOptions opt;
+  opt.fit = options(a);
+  if (criterion == "wvic") {
+    opt.criterion = gmwm::Criterion::wvic;
+  } else if (criterion == "smallest-adequate") {
+    opt.criterion = gmwm::Criterion::smallest_adequate;
+  } else {
+    throw InvalidArgument("criterion = '" + criterion + "': expected wvic or smallest-adequate");
+  }
+  if (optimism == "asymptotic") {
+    opt.optimism = gmwm::Optimism::asymptotic;
+  } else if (optimism == "bootstrap") {
+    opt.optimism = gmwm::Optimism::bootstrap;
+  } else {
+    throw InvalidArgument("optimism = '" + optimism + "': expected asymptotic or bootstrap");
+  }
+  opt.optimism_replicates = optimism_replicates;
+  const process::Model m(maximal);
+  const std::string unit = a.unit;
+  gmwm::Selection sel;
+  {
+    py::gil_scoped_release unlocked;
+    sel = gmwm::select(SeriesView{s, rate_hz, unit, "x"}, m, opt);
+  }
+  py::dict d;
+  d["status"] = std::string(to_string(sel.status));
+  d["message"] = sel.message;
+  py::list cands;
+  for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
+    const auto& c = sel.candidates[i];
+    py::dict e;
+    e["rank"] = c.rank;
+    e["text"] = c.text;
+    e["parameters"] = c.parameters;
+    e["objective"] = c.objective;
+    e["optimism"] = c.optimism;
+    e["criterion"] = c.criterion;
+    e["j_test"] = j_test_dict(c.j_test);
+    e["status"] = std::string(to_string(c.status));
+    e["message"] = c.message;
+    e["degenerate"] = c.degenerate;
+    e["eligible"] = c.eligible;
+    e["equivalent"] = c.equivalent;
+    e["selected"] = i == sel.selected;
+    process::Model cm(c.model);
+    cm.set_rate_hz(rate_hz);
+    e["model"] = py::cast(std::move(cm));
+    cands.append(e);
+  }
+  d["candidates"] = cands;
+  d["selected"] = sel.selected;
+  d["fit"] = fit_dict(sel.fit);
+  d["omega"] = to_numpy(sel.omega);
+  d["wv_covariance"] = to_numpy(sel.wv_covariance);
+  py::dict settings;
+  settings["criterion"] = std::string(gmwm::to_string(sel.settings.criterion));
+  settings["optimism"] = std::string(gmwm::to_string(sel.settings.optimism));
+  settings["optimism_replicates"] = sel.settings.optimism_replicates;
+  d["settings"] = settings;
+  py::dict t;
+  t["wavelet_variance"] = sel.timings.wavelet_variance;
+  t["maximal"] = sel.timings.maximal;
+  t["candidates"] = sel.timings.candidates;
+  t["final_fit"] = sel.timings.final_fit;
+  t["total"] = sel.timings.total;
+  d["timings_s"] = t;
+  return d;
+}
+
+}  // namespace
+
+void bind_gmwm(py::module_& m) {
+  py::class_<FitArgs>(m, "_FitArgs")
+      .def(py::init<>())
+      .def_readwrite("weights", &FitArgs::weights)
+      .def_readwrite("ci", &FitArgs::ci)
+      .def_readwrite("confidence", &FitArgs::confidence)
+      .def_readwrite("robust", &FitArgs::robust)
+      .def_readwrite("efficiency", &FitArgs::efficiency)
+      .def_readwrite("levels", &FitArgs::levels)
+      .def_readwrite("first_level", &FitArgs::first_level)
+      .def_readwrite("last_level", &FitArgs::last_level)
+      .def_readwrite("bootstrap_replicates", &FitArgs::bootstrap_replicates)
+      .def_readwrite("seed", &FitArgs::seed)
+      .def_readwrite("imu_constraints", &FitArgs::imu_constraints)
+      .def_readwrite("use_start", &FitArgs::use_start)
+      .def_readwrite("max_iterations", &FitArgs::max_iterations)
+      .def_readwrite("threads", &FitArgs::threads)
+      .def_readwrite("unit", &FitArgs::unit);
+  m.def("fit", &fit, py::arg("x").noconvert(), py::arg("model"), py::arg("rate"), py::arg("args"));
+  m.def("select", &select, py::arg("x").noconvert(), py::arg("maximal"), py::arg("rate"),
+        py::arg("args"), py::arg("criterion"), py::arg("optimism"), py::arg("optimism_replicates"));
+}
+
+}  // namespace latent::python

@@ -1,0 +1,13 @@
+// latent._latent: the compiled part of the Python package `latent` (python/latent/__init__.py is
+// the public interface; it converts inputs and wraps these functions' dictionaries in result
+// objects).
+#include "common.hpp"
+
+PYBIND11_MODULE(_latent, m) {
+  m.doc() =
+      "Compiled bindings of the latent C++ library (use the `latent` package, not this module).";
+  latent::python::register_errors(m);
+  latent::python::bind_process(m);
+  latent::python::bind_variance(m);
+  latent::python::bind_gmwm(m);
+}
