@@ -68,6 +68,7 @@ nlohmann::json candidate_json(const gmwm::Candidate& c, bool selected) {
           {"status", std::string(to_string(c.status))},
           {"message", c.message},
           {"degenerate", c.degenerate},
+          {"stands_in_for", c.stands_in_for},
           {"eligible", c.eligible},
           {"equivalent", c.equivalent},
           {"selected", selected},

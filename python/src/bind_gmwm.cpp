@@ -272,6 +272,7 @@ py::dict select(const InputArray& x, const process::Model& maximal, double rate_
     e["status"] = std::string(to_string(c.status));
     e["message"] = c.message;
     e["degenerate"] = c.degenerate;
+    e["stands_in_for"] = c.stands_in_for;
     e["eligible"] = c.eligible;
     e["equivalent"] = c.equivalent;
     e["selected"] = i == sel.selected;

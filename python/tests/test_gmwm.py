@@ -150,9 +150,9 @@ def test_select_matches_cli(maximal, options, cli_flags, cli_json, npy, imu_like
     assert len(s.candidates) == len(c["candidates"])
     for k, q in zip(s.candidates, c["candidates"]):
         assert (k["rank"], k["text"], k["parameters"], k["status"], k["message"], k["degenerate"],
-                k["eligible"], k["equivalent"], k["selected"]) == (
+                k["stands_in_for"], k["eligible"], k["equivalent"], k["selected"]) == (
             q["rank"], q["model"], q["parameters"], q["status"], q["message"], q["degenerate"],
-            q["eligible"], q["equivalent"], q["selected"])
+            q["stands_in_for"], q["eligible"], q["equivalent"], q["selected"])
         assert same([k["objective"], k["optimism"], k["criterion"]],
                     [q["objective"], q["optimism"], q["criterion"]])
         assert k["j_test"]["computed"] == q["j_test"]["computed"]

@@ -159,7 +159,7 @@ std::string random_walk_like(const process::Model& m, std::span<const double> ta
 }
 
 std::vector<StandIn> stand_ins(const std::vector<Candidate>& c, const process::Model& maximal,
-                               double alpha,
+                               double alpha, std::span<const double> taus,
                                const std::function<bool(std::size_t, std::size_t)>& equivalent) {
   auto count = [](const process::Model& m) {
     std::map<std::string, int> n;
@@ -196,12 +196,28 @@ std::vector<StandIn> stand_ins(const std::vector<Candidate>& c, const process::M
         if (q != k) text += "+" + std::string(m[q].code());
       const auto it = by_key.find(structure_key(process::Model::parse(text)));
       if (it == by_key.end()) continue;
-      const std::size_t j = it->second;
-      // The smaller candidate may itself be degenerate (a DR collapsed next to it, say): its fit
-      // is then that of a still smaller candidate, which the stand-in is no better than either.
-      if ((c[j].status != Status::ok && c[j].status != Status::at_bound) ||
-          !std::isfinite(c[j].criterion))
-        continue;
+      const std::size_t twin = it->second;
+      std::size_t j = twin;
+      // The smaller candidate may be at a bound with a component collapsed (a DR next to it,
+      // say): its fit is then that of the candidate without the collapsed components, which must
+      // be in the list and eligible. Otherwise no stand-in is declared (pointing at a candidate
+      // that can never be selected would let a chain of them exclude every good candidate).
+      if (!c[j].eligible && c[j].status == Status::at_bound && c[j].model.has_values()) {
+        const Eigen::MatrixXd wv = c[j].model.wavelet_variance_components(taus);
+        const Eigen::VectorXd total = wv.rowwise().sum();
+        std::string kept;
+        for (std::size_t q = 0; q < c[j].model.size(); ++q) {
+          const auto col = wv.col(static_cast<Eigen::Index>(q));
+          // As the fit's "negligible at every fitted level (< 1e-6 of the WV)".
+          if ((col.array().abs() < 1e-6 * total.array().abs()).all()) continue;
+          kept += (kept.empty() ? "" : "+") + std::string(c[j].model[q].code());
+        }
+        if (kept.empty()) continue;
+        const auto r = by_key.find(structure_key(process::Model::parse(kept)));
+        if (r == by_key.end()) continue;
+        j = r->second;
+      }
+      if (!c[j].eligible || !std::isfinite(c[j].criterion)) continue;
       const bool adequate = c[j].j_test.computed && c[j].j_test.p_value > alpha;
       if (!adequate && !equivalent(j, i)) continue;
       const std::string code(m[k].code());
@@ -209,8 +225,9 @@ std::vector<StandIn> stand_ins(const std::vector<Candidate>& c, const process::M
       for (std::size_t q = 0; q <= k; ++q) index += m[q].code() == code;
       out.push_back({i, j,
                      code + "[" + std::to_string(index) + "] stands in for a " + target +
-                         ": the candidate with a " + target + " in its place (" + c[j].text +
-                         ", one parameter fewer) " +
+                         ": the candidate with a " + target + " in its place (" + c[twin].text +
+                         ", one parameter fewer" +
+                         (j == twin ? std::string() : "; at a bound, it is " + c[j].text) + ") " +
                          (adequate ? "passes the J-test (p = " + sci(c[j].j_test.p_value) + ")"
                                    : std::string("is not distinguishable from this one"))});
       break;
@@ -244,9 +261,23 @@ std::vector<std::size_t> rank_candidates(std::vector<Candidate>& c) {
 
 std::size_t choose_candidate(const std::vector<Candidate>& ranked, const SelectOptions& opt,
                              std::string& message) {
+  // A stand-in is replaced by the smaller candidate it stands in for (followed while that one is
+  // a stand-in too; each step has fewer parameters, so the chain ends).
+  auto follow = [&](std::size_t i) {
+    for (std::size_t step = 0; step < ranked.size() && !ranked[i].stands_in_for.empty(); ++step) {
+      const auto it = std::find_if(ranked.begin(), ranked.end(), [&](const Candidate& c) {
+        return c.text == ranked[i].stands_in_for;
+      });
+      if (it == ranked.end()) break;
+      i = static_cast<std::size_t>(it - ranked.begin());
+    }
+    return i;
+  };
   std::size_t sel = ranked.size();
-  for (std::size_t i = 0; i < ranked.size() && sel == ranked.size(); ++i)
+  for (std::size_t i = 0; i < ranked.size() && sel == ranked.size(); ++i) {
     if (ranked[i].eligible) sel = i;
+    if (!ranked[i].stands_in_for.empty() && ranked[follow(i)].eligible) sel = follow(i);
+  }
   if (sel == ranked.size()) {
     sel = 0;
     message += std::string(message.empty() ? "" : "; ") +
@@ -424,10 +455,11 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
     std::vector<Candidate> view;
     view.reserve(scored.size());
     for (const auto& sc : scored) view.push_back(sc.c);
-    for (const auto& s : detail::stand_ins(view, maximal, opt.fit.alpha, equivalent)) {
+    for (const auto& s : detail::stand_ins(view, maximal, opt.fit.alpha, taus, equivalent)) {
       auto& c = scored[s.candidate].c;
       c.degenerate = true;
       c.eligible = false;
+      c.stands_in_for = scored[s.smaller].c.text;
       c.message += (c.message.empty() ? "" : "; ") + s.message;
     }
   }

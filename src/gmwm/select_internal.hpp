@@ -20,23 +20,26 @@ std::string random_walk_like(const process::Model& m, std::span<const double> ta
 // candidates as given) of the candidate with the WN/RW in its place (one parameter fewer), and
 // `message` says so. A stand-in is reported when the smaller candidate passes its J-test at
 // `alpha` (it is adequate for the data without the GM's extra bend) or `equivalent(smaller, i)`
-// holds (the data cannot tell the two apart; docs/gmwm.md). Only eligible candidates are checked;
-// the smaller one needs status ok or at_bound (degenerate itself is allowed: its fit is a still
-// smaller candidate's).
+// holds (the data cannot tell the two apart; docs/gmwm.md). Only eligible candidates are checked.
+// The smaller one must be eligible, or at a bound with components whose WV is negligible at every
+// one of `taus` (the fitted scales), in which case `smaller` is the eligible candidate without them
+// (its fit is that one's).
 struct StandIn {
   std::size_t candidate = 0, smaller = 0;
   std::string message;
 };
 std::vector<StandIn> stand_ins(const std::vector<Candidate>& c, const process::Model& maximal,
-                               double alpha,
+                               double alpha, std::span<const double> taus,
                                const std::function<bool(std::size_t, std::size_t)>& equivalent);
 
 // Sorts by criterion (non-finite last; ties by structure_key) and sets the ranks; returns the
 // permutation (ranked[r] was c[order[r]]).
 std::vector<std::size_t> rank_candidates(std::vector<Candidate>& c);
 
-// The selected index of ranked candidates: the first eligible (by criterion), or the fewest
-// parameters among eligible candidates passing the J-test at opt.fit.alpha (smallest_adequate).
+// The selected index of ranked candidates: the first eligible (by criterion) — where the first is
+// a stand-in, the candidate it stands in for (Candidate::stands_in_for, followed to its end) — or
+// the fewest parameters among eligible candidates passing the J-test at opt.fit.alpha
+// (smallest_adequate; stand-ins are not eligible).
 // `message` says when neither rule could be applied.
 std::size_t choose_candidate(const std::vector<Candidate>& ranked, const SelectOptions& opt,
                              std::string& message);

@@ -197,10 +197,11 @@ PooledSelection select_pooled(std::span<const SeriesView> reps, const process::M
     return not_worse(oos[a] - oos[b], cands[b].criterion);
   };
   // A GM/AR1 standing in for the maximal model's WN or RW (select()).
-  for (const auto& s : detail::stand_ins(cands, maximal, opt.fit.alpha, equivalent)) {
+  for (const auto& s : detail::stand_ins(cands, maximal, opt.fit.alpha, taus_long, equivalent)) {
     auto& c = cands[s.candidate];
     c.degenerate = true;
     c.eligible = false;
+    c.stands_in_for = cands[s.smaller].text;
     c.message += (c.message.empty() ? "" : "; ") + s.message;
   }
 

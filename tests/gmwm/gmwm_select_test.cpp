@@ -225,14 +225,17 @@ TEST(GmwmSelect, AGmStandingInForTheWhiteNoiseOrTheRandomWalkIsFound) {
       cand("WN(1)+AR1(phi=0.9,sigma2=0.1)"),                            // 4
       cand("AR1(phi=0.5,sigma2=1)+RW(1e-4)"),                           // 5: its WN twin failed
       cand("WN(1)+RW(1e-4)", Status::not_converged),                    // 6
+      cand("WN(1)"),                                                    // 7
   };
-  const std::set<std::pair<std::size_t, std::size_t>> equiv = {{1, 0}, {1, 2}, {6, 5}};
+  std::vector<double> taus;
+  for (int j = 1; j <= 15; ++j) taus.push_back(std::ldexp(1.0, j));
+  const std::set<std::pair<std::size_t, std::size_t>> equiv = {{1, 0}, {1, 2}, {7, 5}};
   std::vector<std::pair<std::size_t, std::size_t>> asked;
   auto table = [&](std::size_t a, std::size_t b) {
     asked.emplace_back(a, b);
     return equiv.count({a, b}) > 0;
   };
-  const auto found = detail::stand_ins(c, maximal, 0.05, table);
+  const auto found = detail::stand_ins(c, maximal, 0.05, taus, table);
   ASSERT_EQ(found.size(), 2u);
   EXPECT_EQ(found[0].candidate, 0u);
   EXPECT_EQ(found[0].smaller, 1u);
@@ -251,31 +254,69 @@ TEST(GmwmSelect, AGmStandingInForTheWhiteNoiseOrTheRandomWalkIsFound) {
   c[1].j_test.computed = true;
   c[1].j_test.p_value = 0.5;
   asked.clear();
-  const auto adequate = detail::stand_ins(c, maximal, 0.05, table);
+  const auto adequate = detail::stand_ins(c, maximal, 0.05, taus, table);
   ASSERT_EQ(adequate.size(), 3u);
   EXPECT_EQ(adequate[2].candidate, 3u);
   EXPECT_THAT(adequate[2].message, HasSubstr("passes the J-test (p = 0.5)"));
   EXPECT_TRUE(asked.empty());
   c[1].j_test.p_value = 0.04;
-  EXPECT_EQ(detail::stand_ins(c, maximal, 0.05, table).size(), 2u);
+  EXPECT_EQ(detail::stand_ins(c, maximal, 0.05, taus, table).size(), 2u);
   c[1].j_test = JTest{};
-  // A smaller candidate that is degenerate (at a bound, not eligible) still counts: 5 is compared
-  // with 6 now (and 4 too), and 6 is not itself checked.
-  c[6].status = Status::at_bound;
+  // A smaller candidate at a bound whose fit is a smaller eligible one's counts as that one: with
+  // its RW collapsed (1e-30: below 1e-6 of the WV at every scale), 6 is candidate 7 (WN), so 5
+  // (AR1 for the WN) and 4 (AR1 for the RW) are compared with 7. At a bound without a collapsed
+  // component (its fit is no other candidate's) it does not count.
+  c[6] = cand("WN(1)+RW(1e-30)", Status::at_bound);
   asked.clear();
-  const auto degenerate_twin = detail::stand_ins(c, maximal, 0.05, table);
+  const auto degenerate_twin = detail::stand_ins(c, maximal, 0.05, taus, table);
   ASSERT_EQ(degenerate_twin.size(), 3u);
   EXPECT_EQ(degenerate_twin[2].candidate, 5u);
-  EXPECT_EQ(degenerate_twin[2].smaller, 6u);
-  const std::vector<std::pair<std::size_t, std::size_t>> with_six = {
-      {1, 0}, {1, 2}, {1, 3}, {6, 4}, {6, 5}};
-  EXPECT_EQ(asked, with_six);
-  c[6].status = Status::not_converged;
+  EXPECT_EQ(degenerate_twin[2].smaller, 7u);
+  EXPECT_THAT(degenerate_twin[2].message,
+              HasSubstr("(" + c[6].text + ", one parameter fewer; at a bound, it is WN)"));
+  const std::vector<std::pair<std::size_t, std::size_t>> with_seven = {
+      {1, 0}, {1, 2}, {1, 3}, {7, 4}, {7, 5}};
+  EXPECT_EQ(asked, with_seven);
+  c[6] = cand("WN(1)+RW(1e-4)", Status::at_bound);
+  asked.clear();
+  EXPECT_EQ(detail::stand_ins(c, maximal, 0.05, taus, table).size(), 2u);
+  EXPECT_EQ(asked, expected);
   // A maximal model without a RW: no RW stand-in.
-  EXPECT_EQ(detail::stand_ins(c, process::Model::parse("WN+2*AR1"), 0.05,
+  EXPECT_EQ(detail::stand_ins(c, process::Model::parse("WN+2*AR1"), 0.05, taus,
                               [](std::size_t, std::size_t) { return true; })
                 .size(),
             1u);
+}
+
+TEST(GmwmSelect, WvicSelectsTheCandidateAStandInStandsFor) {
+  // Ranked: a stand-in S1 for S2, a stand-in S2 for T, then A and T (eligible). WVIC takes T (the
+  // chain's end), not A, which is better than T but not what S1 stands for; smallest-adequate
+  // never takes a stand-in and picks the fewest parameters passing the J-test.
+  auto cand = [](const char* text, int p, bool eligible, const char* stands_in_for, double pj) {
+    Candidate c;
+    c.text = text;
+    c.parameters = p;
+    c.eligible = eligible;
+    c.degenerate = !eligible;
+    c.stands_in_for = stands_in_for;
+    c.j_test.computed = true;
+    c.j_test.p_value = pj;
+    return c;
+  };
+  const std::vector<Candidate> ranked = {
+      cand("WN+3*GM", 7, false, "WN+RW+2*GM", 0.5), cand("WN+RW+2*GM", 6, false, "WN+2*RW", 0.5),
+      cand("QN+WN+GM", 4, true, "", 0.5), cand("WN+2*RW", 3, true, "", 0.01)};
+  SelectOptions o;
+  std::string msg;
+  EXPECT_EQ(detail::choose_candidate(ranked, o, msg), 3u);
+  o.criterion = Criterion::smallest_adequate;
+  EXPECT_EQ(detail::choose_candidate(ranked, o, msg), 2u);
+  EXPECT_TRUE(msg.empty()) << msg;
+  // A chain that ends at a candidate that is not eligible is not followed: the first eligible.
+  auto broken = ranked;
+  broken[3].eligible = false;
+  o.criterion = Criterion::wvic;
+  EXPECT_EQ(detail::choose_candidate(broken, o, msg), 2u);
 }
 
 TEST(GmwmSelect, SaysWhenTheMaximalModelMissesTheData) {

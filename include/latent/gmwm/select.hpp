@@ -79,6 +79,9 @@ struct Candidate {
   // A component collapsed (negligible), turned into white noise or duplicated another: the fit is
   // that of a smaller candidate, which is never selected against it.
   bool degenerate = false;
+  // A GM/AR1 of this candidate stands in for the maximal model's WN or RW (docs/gmwm.md): the text
+  // of the smaller candidate, with the WN/RW in its place, that WVIC selects instead of this one.
+  std::string stands_in_for;
   bool eligible = false;    // status ok and not degenerate: can be selected
   bool equivalent = false;  // not distinguishable from the selected one (docs/gmwm.md)
   int rank = 0;             // 1 = smallest WVIC (all candidates ranked)
