@@ -13,22 +13,39 @@ from __future__ import annotations
 
 import html as _html
 import math as _math
+import os as _os
 from typing import Any, Dict, List, Optional
 
 import numpy as np
 
 from . import _latent
-from ._latent import EstimationError, Model
+from ._latent import (EstimationError, GnssFixes, ImuSamples, Model, RtklibImuLog,
+                      RtklibSolutions, RtklibTimeTag)
 
 __all__ = [
+    "Alignment",
     "AllanResult",
     "EstimationError",
     "FitResult",
+    "GnssFixes",
+    "ImuSamples",
     "Model",
+    "RtklibImuLog",
+    "RtklibSolutions",
+    "RtklibTimeTag",
     "Selection",
     "WaveletVarianceResult",
+    "align_static_then_course",
     "allan",
     "fit",
+    "gnss_fixes",
+    "gnss_from_rtklib",
+    "imu_from_rtklib",
+    "imu_samples",
+    "read_rtklib_imu_csv",
+    "read_rtklib_pos",
+    "read_rtklib_time_tag",
+    "rtklib_time_at",
     "select",
     "simulate",
     "wavelet_variance",
@@ -37,6 +54,9 @@ __all__ = [
 __version__ = "0.1.0"
 
 Model.__module__ = __name__  # shown (and pickled) as latent.Model
+for _cls in (GnssFixes, ImuSamples, RtklibImuLog, RtklibSolutions, RtklibTimeTag):
+    _cls.__module__ = __name__
+del _cls
 
 #: The statistics ``allan(kind=...)`` computes: the names of ``latent allan --type``.
 ALLAN_KINDS = tuple(_latent.ALLAN_KINDS)
@@ -471,6 +491,125 @@ def select(x: Any, maximal: Any, rate: float, criterion: str = "wvic", *,
         err.result = s
         raise err
     return s
+
+
+# ---------------------------------------------------------------------------------------------
+# Navigation: RTKLIB logs and the recorded-drive import (C++ latent::nav, docs/navigation.md)
+
+
+def _path(path: Any, what: str = "path") -> str:
+    if isinstance(path, bytes):
+        return _os.fsdecode(path)
+    try:
+        return _os.fspath(path)
+    except TypeError:
+        raise TypeError(f"{what}: {type(path).__name__}; expected a str or os.PathLike") from None
+
+
+def _as_rows3(x: Any, what: str) -> np.ndarray:
+    """An n × 3 C-contiguous float64 array of `x` (`x` itself when it already is one)."""
+    if isinstance(x, (str, bytes)):
+        raise ValueError(f"{what}: a string; expected an n × 3 array of numbers")
+    a = np.asarray(x)
+    if a.dtype.kind not in "fiu":
+        raise ValueError(f"{what}: dtype {a.dtype}; expected real numbers")
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"{what}: shape {a.shape}; expected n × 3")
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _as_vector3(x: Any, what: str) -> np.ndarray:
+    a = np.asarray(x)
+    if a.dtype.kind not in "fiu" or a.shape != (3,):
+        raise ValueError(f"{what} = {x!r}: expected 3 real numbers")
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _expect(obj: Any, cls: type, what: str) -> Any:
+    if not isinstance(obj, cls):
+        raise TypeError(f"{what}: {type(obj).__name__}; expected latent.{cls.__name__}")
+    return obj
+
+
+class Alignment(_Result):
+    """A coarse alignment from a static lead-in and the GNSS course (latent.align_static_then_course)."""
+
+    _fields = ("time_s", "lat_rad", "lon_rad", "h_m", "v_ned", "roll_rad", "pitch_rad", "yaw_rad",
+               "static_end_s", "static_samples", "levelled_roll_rad", "levelled_pitch_rad",
+               "gyro_bias_rad_s", "gyro_sd_rad_s", "accel_sd_m_s2")
+
+    def __repr__(self) -> str:
+        deg = 180.0 / _math.pi
+        return (f"<latent.Alignment at {self.time_s:.3f} s: roll {self.roll_rad * deg:.3f}°, "
+                f"pitch {self.pitch_rad * deg:.3f}°, yaw {self.yaw_rad * deg:.3f}°; lead-in of "
+                f"{self.static_samples} samples up to {self.static_end_s:.3f} s>")
+
+
+def read_rtklib_pos(path: Any) -> RtklibSolutions:
+    return _latent.read_rtklib_pos(_path(path))
+
+
+def read_rtklib_time_tag(path: Any) -> RtklibTimeTag:
+    return _latent.read_rtklib_time_tag(_path(path))
+
+
+def rtklib_time_at(tag: RtklibTimeTag, byte_offsets: Any) -> Any:
+    _expect(tag, RtklibTimeTag, "tag")
+    a = np.asarray(byte_offsets)
+    if a.dtype.kind not in "iu" or a.dtype == np.bool_:
+        raise ValueError(f"byte_offsets: dtype {a.dtype}; expected integer byte offsets ≥ 0")
+    if a.dtype.kind == "i" and a.size and a.min() < 0:
+        raise ValueError(f"byte_offsets: {int(a.min())}; expected byte offsets ≥ 0")
+    t = _latent.rtklib_time_at(tag, np.ascontiguousarray(a, dtype=np.uint64))
+    return float(t) if t.ndim == 0 else t
+
+
+def read_rtklib_imu_csv(path: Any) -> RtklibImuLog:
+    return _latent.read_rtklib_imu_csv(_path(path))
+
+
+def imu_samples(time_s: Any, gyro_rad_s: Any, accel_m_s2: Any) -> ImuSamples:
+    return _latent.imu_samples(_as_series(time_s, "time_s"), _as_rows3(gyro_rad_s, "gyro_rad_s"),
+                               _as_rows3(accel_m_s2, "accel_m_s2"))
+
+
+def gnss_fixes(time_s: Any, lat_rad: Any, lon_rad: Any, h_m: Any,
+               velocity_ned: Any = None) -> GnssFixes:
+    t = _as_series(time_s, "time_s")
+    v = (np.full((t.size, 3), np.nan) if velocity_ned is None
+         else _as_rows3(velocity_ned, "velocity_ned"))
+    return _latent.gnss_fixes(t, _as_series(lat_rad, "lat_rad"), _as_series(lon_rad, "lon_rad"),
+                              _as_series(h_m, "h_m"), v)
+
+
+def imu_from_rtklib(imu_log: RtklibImuLog, tag: RtklibTimeTag, delay_s: float = 0.0,
+                    C_bi: Any = None) -> ImuSamples:
+    _expect(imu_log, RtklibImuLog, "imu_log")
+    _expect(tag, RtklibTimeTag, "tag")
+    c = np.eye(3) if C_bi is None else np.asarray(C_bi)
+    if c.dtype.kind not in "fiu" or c.shape != (3, 3):
+        raise ValueError(f"C_bi: shape {c.shape}, dtype {c.dtype}; expected a 3 × 3 real matrix")
+    return _latent.imu_from_rtklib(imu_log, tag, float(delay_s),
+                                   np.ascontiguousarray(c, dtype=np.float64))
+
+
+def gnss_from_rtklib(solutions: RtklibSolutions, max_q: int = 1,
+                     rate_hz: float = 0.0) -> GnssFixes:
+    _expect(solutions, RtklibSolutions, "solutions")
+    if isinstance(max_q, bool) or not isinstance(max_q, (int, np.integer)):
+        raise ValueError(f"max_q = {max_q!r}: expected an integer quality 1 … 6")
+    return _latent.gnss_from_rtklib(solutions, int(max_q), float(rate_hz))
+
+
+def align_static_then_course(imu: ImuSamples, gnss: GnssFixes, static_speed_m_s: float = 0.1,
+                             moving_speed_m_s: float = 5.0,
+                             lever_arm_b: Any = (0.0, 0.0, 0.0)) -> Alignment:
+    _expect(imu, ImuSamples, "imu")
+    _expect(gnss, GnssFixes, "gnss")
+    return Alignment(_latent.align_static_then_course(
+        imu, gnss, float(static_speed_m_s), float(moving_speed_m_s),
+        _as_vector3(lever_arm_b, "lever_arm_b")))
+
 
 
 # The reference text lives once, in the stubs (__init__.pyi); help() reads __doc__, so the

@@ -5,6 +5,7 @@ Units, everywhere: a series `x` is in its signal unit ("unit" below: rad/s, m/s�
 sampled at `rate` [Hz]; τ is in seconds; model parameters are per sample (docs/processes.md)
 except GM's β [1/s]."""
 
+import os
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -175,7 +176,9 @@ class Selection:
     """A model selection (latent.select). candidates — the ranking, one dict per distinct
     sub-model in rank order: rank (1 = smallest WVIC), text ("WN+RW+2*GM"), parameters,
     objective, optimism, criterion (WVIC = objective + optimism), j_test (computed, statistic,
-    dof, p_value), status, message, degenerate, eligible, equivalent (not distinguishable from
+    dof, p_value), status, message, degenerate, stands_in_for (a stand-in: the text of the
+    smaller candidate with the WN/RW in its GM's place, selected instead; "" otherwise),
+    eligible, equivalent (not distinguishable from
     the selected one), selected, model (the candidate's fitted latent.Model). selected — index
     of the selected candidate (best is its row); fit — its FitResult with intervals; status,
     message; omega, wv_covariance (shared by the candidates); settings; timings_s [s]."""
@@ -291,3 +294,218 @@ def select(x: ArrayLike, maximal: Union[Model, str], rate: float, criterion: str
     Returns a Selection (candidates: the ranking; fit: the selected model's FitResult). Raises
     ValueError for bad input (a maximal model of one component, more than 1024 candidates, …),
     EstimationError when the selected fit failed (`.result` holds the Selection)."""
+
+# ---------------------------------------------------------------------------------------------
+# Navigation: RTKLIB (demo5) logs and the recorded-drive import (C++ latent::nav,
+# include/latent/nav/rtklib.hpp and recorded_run.hpp; docs/navigation.md "A real drive").
+#
+# GPST times are seconds since 1970-01-01 00:00:00 counted like Unix time without leap seconds
+# (1980-01-06 00:00:00 GPST = 315 964 800 s). The result objects hold the C++ data and its NumPy
+# arrays, made once (read-only); passing one on (imu_from_rtklib(log, tag), …) copies nothing.
+
+class RtklibTimeTag:
+    """An RTKLIB binary time tag (*.tag, latent.read_rtklib_time_tag): one record per chunk that
+    RTKLIB appended to the logged stream's file. header — the 60-byte ASCII header up to its NUL
+    padding, blanks trimmed ("TIMETAG RTKLIB demo5 …"); tick_f — host tick when logging started
+    [ms] (informative); start_gpst_s — GPST when logging started [s] (time + sec); per record
+    (int64 arrays): tick_ms — host ms since start_gpst_s (non-decreasing), file_pos — bytes of the
+    logged file written by then. len(): number of records."""
+
+    header: str
+    tick_f: int
+    start_gpst_s: float
+    tick_ms: np.ndarray
+    file_pos: np.ndarray
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field (the arrays themselves, not copies)."""
+    def __len__(self) -> int: ...
+
+class RtklibSolutions:
+    """RTKLIB position solutions (*.pos, latent.read_rtklib_pos), one entry per epoch. gpst_s —
+    GPST [s]; lat_deg, lon_deg [deg]; height_m [m] (as in the file); q — quality (1 fix, 2 float,
+    3 SBAS, 4 DGPS, 5 single, 6 PPP); ns — satellites used; sd_neu (n × 3) — 1σ north, east, up
+    [m]; sd_cross_ne_eu_un (n × 3) — sdne, sdeu, sdun, RTKLIB's signed square roots sign(c)·√|c|
+    of the covariances [m]; age_s — age of the differential corrections [s]; ratio — ambiguity
+    ratio test value; velocity_neu (n × 3) — vn, ve, vu [m/s] (up, not down), NaN rows where the
+    file has no velocity; velocity_sd_neu (n × 3) — sdvn, sdve, sdvu [m/s], NaN where absent;
+    velocity_sd_cross_ne_eu_un (n × 3) — sdvne, sdveu, sdvun [m/s], NaN unless the line has all
+    24 fields. len(): number of epochs."""
+
+    gpst_s: np.ndarray
+    lat_deg: np.ndarray
+    lon_deg: np.ndarray
+    height_m: np.ndarray
+    q: np.ndarray
+    ns: np.ndarray
+    sd_neu: np.ndarray
+    sd_cross_ne_eu_un: np.ndarray
+    age_s: np.ndarray
+    ratio: np.ndarray
+    velocity_neu: np.ndarray
+    velocity_sd_neu: np.ndarray
+    velocity_sd_cross_ne_eu_un: np.ndarray
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field (the arrays themselves, not copies)."""
+    def __len__(self) -> int: ...
+
+class RtklibImuLog:
+    """A raw IMU CSV logged by RTKLIB's stream server (latent.read_rtklib_imu_csv), one row per
+    kept line, IMU axes, units not converted: accel_g (n × 3) — acc_x, acc_y, acc_z [g];
+    gyro_deg_s (n × 3) — gyro_x, gyro_y, gyro_z [deg/s]; tick_ms — IMU ms since power-up
+    (strictly increasing); byte_offset — offset of the line's start in the file as read [bytes];
+    crlf_offset — the same offset had every line ended in CR LF [bytes] (what the time tag
+    knows); dropped_first, dropped_last — 1 if the first / last data line was truncated and
+    dropped, else 0. len(): number of samples."""
+
+    accel_g: np.ndarray
+    gyro_deg_s: np.ndarray
+    tick_ms: np.ndarray
+    byte_offset: np.ndarray
+    crlf_offset: np.ndarray
+    dropped_first: int
+    dropped_last: int
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field (the arrays themselves, not copies)."""
+    def __len__(self) -> int: ...
+
+class ImuSamples:
+    """IMU samples for the navigation functions (latent.imu_from_rtklib, latent.imu_samples):
+    time_s — GPST [s] (strictly increasing; sample i is the mean over (t[i−1], t[i]]);
+    gyro_rad_s (n × 3) — angular rate ω_ib^b [rad/s]; accel_m_s2 (n × 3) — specific force f^b
+    [m/s²], body axes (forward, right, down); seconds_per_tick — the fitted IMU clock [s per
+    tick] (imu_from_rtklib), None when built from arrays. len(): number of samples."""
+
+    time_s: np.ndarray
+    gyro_rad_s: np.ndarray
+    accel_m_s2: np.ndarray
+    seconds_per_tick: Optional[float]
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field (the arrays themselves, not copies)."""
+    def __len__(self) -> int: ...
+
+class GnssFixes:
+    """GNSS fixes of the antenna (latent.gnss_from_rtklib, latent.gnss_fixes): time_s — GPST [s];
+    lat_rad, lon_rad [rad]; h_m — height [m] (as the source has it); velocity_ned (n × 3) —
+    velocity over the Earth, north, east, down [m/s], NaN rows where there is none.
+    len(): number of fixes."""
+
+    time_s: np.ndarray
+    lat_rad: np.ndarray
+    lon_rad: np.ndarray
+    h_m: np.ndarray
+    velocity_ned: np.ndarray
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field (the arrays themselves, not copies)."""
+    def __len__(self) -> int: ...
+
+class Alignment:
+    """A coarse alignment (latent.align_static_then_course). The aligned state, at the first fix
+    faster than moving_speed_m_s: time_s — GPST [s]; lat_rad, lon_rad [rad], h_m [m] — the IMU's
+    position (the antenna moved back by C_nb·lever_arm_b); v_ned — velocity NED [m/s] (the fix's);
+    roll_rad, pitch_rad, yaw_rad — ZYX Euler angles of C_nb [rad] (roll and pitch from the
+    lead-in, yaw the course over ground atan2(v_E, v_N)). The lead-in: static_end_s — its end [s]
+    (the first fix faster than static_speed_m_s); static_samples — IMU samples in it;
+    levelled_roll_rad, levelled_pitch_rad — roll and pitch from levelling its mean specific force
+    [rad]; gyro_bias_rad_s (3) — mean gyro minus the Earth rate [rad/s]; gyro_sd_rad_s (3) —
+    sample sd of the gyro [rad/s]; accel_sd_m_s2 (3) — sample sd of the specific force [m/s²]."""
+
+    time_s: float
+    lat_rad: float
+    lon_rad: float
+    h_m: float
+    v_ned: np.ndarray
+    roll_rad: float
+    pitch_rad: float
+    yaw_rad: float
+    static_end_s: float
+    static_samples: int
+    levelled_roll_rad: float
+    levelled_pitch_rad: float
+    gyro_bias_rad_s: np.ndarray
+    gyro_sd_rad_s: np.ndarray
+    accel_sd_m_s2: np.ndarray
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field; arrays as lists (ready for json.dumps)."""
+
+PathLike = Union[str, bytes, "os.PathLike[str]"]
+
+def read_rtklib_pos(path: PathLike) -> RtklibSolutions:
+    """Reads an RTKLIB position solution file (*.pos: GPST time stamps, latitude/longitude/height
+    in degrees and metres): data lines "date time lat lon height Q ns sdn sde sdu sdne sdeu sdun
+    age ratio [vn ve vu sdvn sdve sdvu [sdvne sdveu sdvun]]" (15 fields, or 21 to 24 with the
+    velocity); '%' lines are comments, and the column header is checked (another time system or
+    position format is rejected). "2025/07/08 19:34:18.499" is gpst_s = 1752003258.499.
+
+    Raises ValueError naming the file, line and column: a bad date or time, a non-numeric or
+    non-finite field, a wrong field count, no data line, latitude/longitude out of range, Q not
+    in 1..6, ns not in 0..255, a negative σ, time not strictly increasing."""
+
+def read_rtklib_time_tag(path: PathLike) -> RtklibTimeTag:
+    """Reads an RTKLIB time tag (*.tag, little-endian): a 60-byte header starting "TIMETAG",
+    uint32 tick_f, uint32 time [s], float64 sec [s], then 8-byte records (uint32 tick_ms, uint32
+    file_pos). A tag without records is accepted (rtklib_time_at then raises).
+
+    Raises ValueError naming the file and the byte offset or record: shorter than 76 bytes, a
+    header not "TIMETAG…", a trailing partial record, a non-finite sec, tick_ms or file_pos
+    decreasing."""
+
+def rtklib_time_at(tag: RtklibTimeTag, byte_offsets: npt.ArrayLike) -> Union[float, np.ndarray]:
+    """GPST [s] at which the tagged file's size reached each of `byte_offsets` [bytes, integers ≥
+    0]: tick_ms interpolated linearly over file_pos between the bracketing records, plus
+    start_gpst_s. Before the first record's file_pos: the first record's time; past the last
+    one's: clamped to the last record's time. Vectorised: an array of the offsets' shape (a float
+    for a scalar offset). Raises ValueError when the tag has no records or an offset is negative
+    or not an integer."""
+
+def read_rtklib_imu_csv(path: PathLike) -> RtklibImuLog:
+    """Reads a raw IMU CSV logged beside an RTKLIB stream: lines of 7 comma-separated numbers
+    acc_x, acc_y, acc_z [g], gyro_x, gyro_y, gyro_z [deg/s], tick [ms, non-negative integer],
+    after an optional header naming exactly those columns ("acc_x, acc_y, acc_z, gyro_x, gyro_y,
+    gyro_z, tick"). Blank lines are skipped; CR LF accepted; a truncated first or last data line
+    is dropped and counted (dropped_first, dropped_last).
+
+    Raises ValueError naming the file, line and column: the same faults on any other line, more
+    than 7 fields, a header with other names, no sample left, tick not strictly increasing."""
+
+def imu_samples(time_s: ArrayLike, gyro_rad_s: npt.ArrayLike,
+                accel_m_s2: npt.ArrayLike) -> ImuSamples:
+    """IMU samples from arrays: time_s [s] (n, finite, strictly increasing), gyro_rad_s [rad/s]
+    and accel_m_s2 [m/s²] (n × 3, body axes, finite). Copied once. Raises ValueError on other
+    shapes or values."""
+
+def gnss_fixes(time_s: ArrayLike, lat_rad: ArrayLike, lon_rad: ArrayLike, h_m: ArrayLike,
+               velocity_ned: Optional[npt.ArrayLike] = None) -> GnssFixes:
+    """GNSS fixes from arrays: time_s [s] (finite, strictly increasing), lat_rad, lon_rad [rad],
+    h_m [m], velocity_ned (n × 3, NED [m/s]; a row of NaN: no velocity at that fix; None: none at
+    all). Copied once. Raises ValueError on other shapes, non-finite positions, partly-NaN rows."""
+
+def imu_from_rtklib(imu_log: RtklibImuLog, tag: RtklibTimeTag, delay_s: float = 0.0,
+                    C_bi: Optional[npt.ArrayLike] = None) -> ImuSamples:
+    """IMU samples of a raw IMU log recorded with an RTKLIB time tag (the IMU log's own tag).
+    Each line's arrival time (rtklib_time_at at its crlf_offset) is replaced by the least-squares
+    line in the IMU's tick (a steady clock), plus delay_s [s]; the fitted slope is
+    seconds_per_tick [s]. Units: g → m/s² (9.80665 m/s² per g), deg/s → rad/s; then rotated by
+    C_bi (3 × 3, IMU axes → body forward, right, down; None: identity).
+
+    Raises ValueError: fewer than 2 samples, a fitted clock off 1 ms per tick by more than 1 %, a
+    C_bi that is not 3 × 3 and finite."""
+
+def gnss_from_rtklib(solutions: RtklibSolutions, max_q: int = 1,
+                     rate_hz: float = 0.0) -> GnssFixes:
+    """GNSS fixes from RTKLIB solutions: the epochs of quality q ≤ max_q (1 fixed, 2 float, …),
+    at most one per 1/rate_hz s [Hz] (the first at or after each multiple of 1/rate_hz; 0: all);
+    position in radians and the file's height [m], velocity NED (vn, ve, −vu) [m/s] where the
+    file has it (NaN rows otherwise)."""
+
+def align_static_then_course(imu: ImuSamples, gnss: GnssFixes, static_speed_m_s: float = 0.1,
+                             moving_speed_m_s: float = 5.0,
+                             lever_arm_b: npt.ArrayLike = (0.0, 0.0, 0.0)) -> Alignment:
+    """Coarse alignment, without attitude truth, of a land vehicle that starts at rest: roll and
+    pitch by levelling the mean specific force of the lead-in (the IMU samples from the first fix
+    until the first fix with a horizontal speed of static_speed_m_s [m/s] or more, or without a
+    velocity); the gyro bias as the lead-in's mean rate minus the Earth rate; heading from the
+    course over ground of the first later fix faster than moving_speed_m_s [m/s]; position (the
+    antenna moved back by C_nb·lever_arm_b, body [m]) and velocity from that fix.
+
+    Raises ValueError: fewer than 100 IMU samples in the lead-in, or no fix fast enough after
+    it."""

@@ -49,5 +49,6 @@ void register_errors(py::module_& m);
 void bind_variance(py::module_& m);
 void bind_process(py::module_& m);
 void bind_gmwm(py::module_& m);
+void bind_nav(py::module_& m);
 
 }  // namespace latent::python

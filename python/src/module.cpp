@@ -10,4 +10,5 @@ PYBIND11_MODULE(_latent, m) {
   latent::python::bind_process(m);
   latent::python::bind_variance(m);
   latent::python::bind_gmwm(m);
+  latent::python::bind_nav(m);
 }

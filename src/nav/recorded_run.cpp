@@ -86,16 +86,18 @@ Alignment align_static_then_course(const ImuSamples& imu, const std::vector<Gnss
   while (k < gnss.size() && gnss[k].velocity_n && speed(gnss[k]) < o.static_speed_m_s) ++k;
   const double static_end =
       k < gnss.size() ? gnss[k].time_s : (imu.time_s.empty() ? 0.0 : imu.time_s.back());
-  Eigen::Vector3d f = Eigen::Vector3d::Zero(), f2 = Eigen::Vector3d::Zero(),
-                  w = Eigen::Vector3d::Zero(), w2 = Eigen::Vector3d::Zero();
-  std::size_t m = 0;
+  // Two passes (mean, then scatter about it): one pass of E[x²] − E[x]² loses the scatter of an
+  // axis that carries 1 g to cancellation.
   const double static_start = gnss.empty() ? 0.0 : gnss.front().time_s;
+  auto in_lead_in = [&](std::size_t i) {
+    return imu.time_s[i] >= static_start && imu.time_s[i] <= static_end;
+  };
+  Eigen::Vector3d f = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
+  std::size_t m = 0;
   for (std::size_t i = 0; i < imu.time_s.size() && imu.time_s[i] <= static_end; ++i) {
-    if (imu.time_s[i] < static_start) continue;
+    if (!in_lead_in(i)) continue;
     f += imu.accel_m_s2[i];
-    f2 += imu.accel_m_s2[i].cwiseAbs2();
     w += imu.gyro_rad_s[i];
-    w2 += imu.gyro_rad_s[i].cwiseAbs2();
     ++m;
   }
   if (m < 100)
@@ -106,16 +108,19 @@ Alignment align_static_then_course(const ImuSamples& imu, const std::vector<Gnss
                           "GNSS fixes that carry a velocity)");
   f /= static_cast<double>(m);
   w /= static_cast<double>(m);
+  Eigen::Vector3d f2 = Eigen::Vector3d::Zero(), w2 = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < imu.time_s.size() && imu.time_s[i] <= static_end; ++i) {
+    if (!in_lead_in(i)) continue;
+    f2 += (imu.accel_m_s2[i] - f).cwiseAbs2();
+    w2 += (imu.gyro_rad_s[i] - w).cwiseAbs2();
+  }
   Alignment a;
   a.static_end_s = static_end;
   a.static_samples = m;
   a.levelled.roll_rad = std::atan2(-f.y(), -f.z());
   a.levelled.pitch_rad = std::atan2(f.x(), std::hypot(f.y(), f.z()));
-  const double unbiased = std::sqrt(static_cast<double>(m) / static_cast<double>(m - 1));
-  a.gyro_sd_rad_s =
-      (w2 / static_cast<double>(m) - w.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt() * unbiased;
-  a.accel_sd_m_s2 =
-      (f2 / static_cast<double>(m) - f.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt() * unbiased;
+  a.gyro_sd_rad_s = (w2 / static_cast<double>(m - 1)).cwiseSqrt();
+  a.accel_sd_m_s2 = (f2 / static_cast<double>(m - 1)).cwiseSqrt();
   std::size_t j = k;
   while (j < gnss.size() && !(gnss[j].velocity_n && speed(gnss[j]) > o.moving_speed_m_s)) ++j;
   if (j == gnss.size())
