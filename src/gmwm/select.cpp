@@ -169,8 +169,17 @@ std::vector<StandIn> stand_ins(const std::vector<Candidate>& c, const process::M
   const auto n_max = count(maximal);
   std::map<std::string, std::size_t> by_key;
   for (std::size_t i = 0; i < c.size(); ++i) by_key.emplace(structure_key(c[i].model), i);
+  // Fewest parameters first, and a stand-in is never the smaller candidate of another: each
+  // stand-in names a candidate that is equivalent to it (or adequate) directly. Chains of
+  // "equivalent" steps are not transitive; on the ADIS16405 gyros they led, step by step, to
+  // candidates 15–22 WVIC units worse than the first and rejected by their J-test.
+  std::vector<std::size_t> by_size(c.size());
+  std::iota(by_size.begin(), by_size.end(), 0);
+  std::stable_sort(by_size.begin(), by_size.end(),
+                   [&](std::size_t a, std::size_t b) { return c[a].parameters < c[b].parameters; });
+  std::vector<bool> flagged(c.size(), false);
   std::vector<StandIn> out;
-  for (std::size_t i = 0; i < c.size(); ++i) {
+  for (const std::size_t i : by_size) {
     const process::Model& m = c[i].model;
     if (!c[i].eligible || !std::isfinite(c[i].criterion) || !m.has_values()) continue;
     // The GM/AR1 components by their lag-one correlation φ (a GM's is e^{−βΔt}).
@@ -217,12 +226,13 @@ std::vector<StandIn> stand_ins(const std::vector<Candidate>& c, const process::M
         if (r == by_key.end()) continue;
         j = r->second;
       }
-      if (!c[j].eligible || !std::isfinite(c[j].criterion)) continue;
+      if (!c[j].eligible || flagged[j] || !std::isfinite(c[j].criterion)) continue;
       const bool adequate = c[j].j_test.computed && c[j].j_test.p_value > alpha;
       if (!adequate && !equivalent(j, i)) continue;
       const std::string code(m[k].code());
       int index = 0;
       for (std::size_t q = 0; q <= k; ++q) index += m[q].code() == code;
+      flagged[i] = true;
       out.push_back({i, j,
                      code + "[" + std::to_string(index) + "] stands in for a " + target +
                          ": the candidate with a " + target + " in its place (" + c[twin].text +
@@ -468,7 +478,32 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
   std::vector<Candidate> cands;
   for (auto& sc : scored) cands.push_back(sc.c);
   const auto order = detail::rank_candidates(cands);
-  const std::size_t sel = detail::choose_candidate(cands, opt, out.message);
+  out.timings.candidates = seconds_since(t0);
+
+  // The selected model, fitted as fit() fits it (the user's weights and intervals). A candidate
+  // whose fit with those options fails (not converged, NaN) cannot be the answer: the choice is
+  // made again without it, at most kRefits times.
+  constexpr int kRefits = 3;
+  t0 = Clock::now();
+  report("final_fit", 0.0);
+  std::size_t sel = detail::choose_candidate(cands, opt, out.message);
+  for (int attempt = 0;; ++attempt) {
+    out.fit = detail::fit_prepared(prep, process::Model::parse(cands[sel].text), opt.fit);
+    const bool failed =
+        out.fit.status == Status::not_converged || out.fit.status == Status::numerical_failure;
+    if (!failed || attempt + 1 >= kRefits) break;
+    auto& c = cands[sel];
+    c.eligible = false;
+    c.degenerate = true;
+    c.message += std::string(c.message.empty() ? "" : "; ") + "its fit with the options (" +
+                 std::string(latent::to_string(out.fit.status)) + ") failed: not selected";
+    out.message += std::string(out.message.empty() ? "" : "; ") + c.text +
+                   " would be selected, but its fit with the options failed (" +
+                   std::string(latent::to_string(out.fit.status)) + "): chosen without it";
+    std::string unused;
+    sel = detail::choose_candidate(cands, opt, unused);
+  }
+  out.timings.final_fit = seconds_since(t0);
 
   // Equivalence to the selected candidate.
   for (std::size_t i = 0; i < cands.size(); ++i) {
@@ -480,16 +515,8 @@ Selection select(const SeriesView& x, const process::Model& maximal, const Selec
     if (!std::isfinite(c.criterion)) continue;
     c.equivalent = equivalent(order[i], order[sel]);
   }
-  out.timings.candidates = seconds_since(t0);
-
   out.candidates = std::move(cands);
   out.selected = sel;
-
-  // The selected model, fitted as fit() fits it (the user's weights and intervals).
-  t0 = Clock::now();
-  report("final_fit", 0.0);
-  out.fit = detail::fit_prepared(prep, process::Model::parse(out.candidates[sel].text), opt.fit);
-  out.timings.final_fit = seconds_since(t0);
   out.status = out.fit.status;
   if (out.fit.status != Status::ok)
     out.message +=

@@ -288,6 +288,34 @@ TEST(GmwmSelect, AGmStandingInForTheWhiteNoiseOrTheRandomWalkIsFound) {
             1u);
 }
 
+TEST(GmwmSelect, AStandInIsNeverTheSmallerCandidateOfAnother) {
+  // S1 (a fast AR1 for the WN) would stand in for S2, which stands in for T (its slow AR1 for the
+  // RW); every pair "equivalent". Candidates are taken by size: S2 is a stand-in for T, and S1 is
+  // not one for S2 (equivalence is not transitive; the chain could end far from S1).
+  auto cand = [](const std::string& text, int parameters) {
+    Candidate c;
+    c.model = process::Model::parse(text);
+    c.model.set_rate_hz(1.0);
+    c.text = structure_key(c.model);
+    c.parameters = parameters;
+    c.eligible = true;
+    c.criterion = 1.0;
+    return c;
+  };
+  const std::vector<Candidate> c = {
+      cand("AR1(phi=0.02,sigma2=1)+AR1(phi=0.9999,sigma2=1)", 4),  // S1
+      cand("WN(1)+AR1(phi=0.9999,sigma2=1)", 3),                   // S2
+      cand("WN(1)+RW(1e-4)", 2),                                   // T
+  };
+  std::vector<double> taus;
+  for (int j = 1; j <= 15; ++j) taus.push_back(std::ldexp(1.0, j));
+  const auto found = detail::stand_ins(c, process::Model::parse("WN+2*AR1+RW"), 0.05, taus,
+                                       [](std::size_t, std::size_t) { return true; });
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].candidate, 1u);
+  EXPECT_EQ(found[0].smaller, 2u);
+}
+
 TEST(GmwmSelect, WvicSelectsTheCandidateAStandInStandsFor) {
   // Ranked: a stand-in S1 for S2, a stand-in S2 for T, then A and T (eligible). WVIC takes T (the
   // chain's end), not A, which is better than T but not what S1 stands for; smallest-adequate
@@ -317,6 +345,25 @@ TEST(GmwmSelect, WvicSelectsTheCandidateAStandInStandsFor) {
   broken[3].eligible = false;
   o.criterion = Criterion::wvic;
   EXPECT_EQ(detail::choose_candidate(broken, o, msg), 2u);
+}
+
+TEST(GmwmSelect, ACandidateWhoseFinalFitFailsIsNotTheAnswer) {
+  // One optimiser iteration: every fit stops unconverged, the final fits too. The choice is made
+  // again without the failed candidate, a bounded number of times (3), and the result says so.
+  const auto x = testing::simulate("WN(1)+AR1(phi=0.9,sigma2=0.1)", 20000, 5);
+  SeriesView v;
+  v.samples = x;
+  SelectOptions o = quick();
+  o.fit.max_iterations = 1;
+  const Selection s = select(v, process::Model::parse("WN+AR1+RW"), o);
+  EXPECT_EQ(s.status, Status::not_converged);
+  EXPECT_THAT(s.message, HasSubstr("but its fit with the options failed (not_converged)"));
+  int refused = 0;
+  for (const auto& c : s.candidates)
+    refused +=
+        c.message.find("its fit with the options (not_converged) failed") != std::string::npos;
+  EXPECT_GE(refused, 1);
+  EXPECT_LE(refused, 2);  // the third attempt is the answer, failed or not
 }
 
 TEST(GmwmSelect, SaysWhenTheMaximalModelMissesTheData) {
