@@ -1,4 +1,5 @@
-"""latent: Allan and Haar wavelet variance, latent noise models and their GMWM estimation.
+"""latent: Allan and Haar wavelet variance, latent noise models, their GMWM (or likelihood)
+estimation, and Kalman filtering.
 
 The functions take a series as any 1-D float64/float32/integer array, a list or a pandas Series,
 with its sampling rate in Hz; they return NumPy arrays and small result objects with
@@ -29,6 +30,8 @@ __all__ = [
     "FitResult",
     "GnssFixes",
     "ImuSamples",
+    "KalmanResult",
+    "LikelihoodFitResult",
     "Model",
     "RtklibImuLog",
     "RtklibSolutions",
@@ -42,6 +45,7 @@ __all__ = [
     "gnss_from_rtklib",
     "imu_from_rtklib",
     "imu_samples",
+    "kalman_filter",
     "read_rtklib_imu_csv",
     "read_rtklib_pos",
     "read_rtklib_time_tag",
@@ -251,23 +255,8 @@ class WaveletVarianceResult(_Result):
         return _table_html(self._head, self._rows(), self._title())
 
 
-class FitResult(_Result):
-    """A GMWM fit (see latent.fit)."""
-
-    _fields = ("status", "message", "model", "params", "engineering", "theta", "covariance",
-               "objective", "j_test", "wv", "first_level", "last_level", "weights", "omega",
-               "wv_covariance", "settings", "rate", "unit", "n", "diagnostics", "timings_s")
-
-    def __init__(self, d: Dict[str, Any]):
-        super().__init__(d)
-        self.wv = WaveletVarianceResult(d["wv"])
-
-    def to_dict(self) -> Dict[str, Any]:
-        out = super().to_dict()
-        out["wv"] = dict(self.wv.to_dict(), fitted=_plain(self.wv.fitted),
-                         fitted_components=_plain(self.wv.fitted_components),
-                         components=list(self.wv.components))
-        return out
+class _ParamTables:
+    """The parameter and datasheet tables a fit shows (GMWM, MLE and EM alike)."""
 
     def params_dataframe(self):
         """The parameter table as a pandas DataFrame (needs pandas)."""
@@ -287,6 +276,25 @@ class FitResult(_Result):
         return [[e["component"], e["name"], e["symbol"], e["value"], e["lo"], e["hi"], e["unit"]]
                 for e in self.engineering]
 
+
+class FitResult(_ParamTables, _Result):
+    """A GMWM fit (see latent.fit)."""
+
+    _fields = ("status", "message", "model", "params", "engineering", "theta", "covariance",
+               "objective", "j_test", "wv", "first_level", "last_level", "weights", "omega",
+               "wv_covariance", "settings", "rate", "unit", "n", "diagnostics", "timings_s")
+
+    def __init__(self, d: Dict[str, Any]):
+        super().__init__(d)
+        self.wv = WaveletVarianceResult(d["wv"])
+
+    def to_dict(self) -> Dict[str, Any]:
+        out = super().to_dict()
+        out["wv"] = dict(self.wv.to_dict(), fitted=_plain(self.wv.fitted),
+                         fitted_components=_plain(self.wv.fitted_components),
+                         components=list(self.wv.components))
+        return out
+
     def _summary(self) -> str:
         j = self.j_test
         jt = (f"J-test T = {j['statistic']:.4g} on {j['dof']} dof, p = {j['p_value']:.3g}"
@@ -305,6 +313,78 @@ class FitResult(_Result):
         return (f"<p>{_html.escape(self._summary())}</p>"
                 + _table_html(self._param_head, self._param_rows(), "parameters (per sample)")
                 + _table_html(self._eng_head, self._eng_rows(), "datasheet quantities"))
+
+
+class LikelihoodFitResult(_ParamTables, _Result):
+    """A fit by the Kalman-filter likelihood: MLE or EM (see latent.fit, method="mle" | "em")."""
+
+    _fields = ("method", "status", "message", "model", "params", "engineering", "theta",
+               "covariance", "loglik", "iterations", "evaluations", "observations",
+               "loglik_trace", "mean_removed", "removed_mean", "rate", "unit", "n", "confidence",
+               "elapsed_s")
+
+    def _summary(self) -> str:
+        how = "MLE (Kalman filter)" if self.method == "mle" else "EM (Kalman smoother)"
+        mean = (f"; mean {self.removed_mean:.8g} removed" if self.mean_removed else "")
+        return (f"{how} fit of {self.model} ({self.n} samples at {self.rate:g} Hz): "
+                f"{self.status}{' (' + self.message + ')' if self.message else ''}; "
+                f"log-likelihood {self.loglik:.10g}, {self.iterations} iterations{mean}")
+
+    def __repr__(self) -> str:
+        return (f"<latent.LikelihoodFitResult: {self._summary()}>\n"
+                + _table_text(self._param_head, self._param_rows()) + "\n\n"
+                + _table_text(self._eng_head, self._eng_rows()))
+
+    def _repr_html_(self) -> str:
+        return (f"<p>{_html.escape(self._summary())}</p>"
+                + _table_html(self._param_head, self._param_rows(), "parameters (per sample)")
+                + _table_html(self._eng_head, self._eng_rows(), "datasheet quantities"))
+
+
+class KalmanResult(_Result):
+    """Filtered or RTS-smoothed states of a Kalman filter (see latent.kalman_filter)."""
+
+    _fields = ("estimate", "t", "x", "P", "nis", "loglik", "loglik_steps", "observations",
+               "diffuse_steps", "status", "rate")
+
+    @property
+    def variance(self) -> np.ndarray:
+        """The states' variances, the diagonals of P (n × k)."""
+        return np.diagonal(self.P, axis1=1, axis2=2).copy()
+
+    @property
+    def sd(self) -> np.ndarray:
+        """The states' standard deviations (n × k)."""
+        return np.sqrt(self.variance)
+
+    def to_dataframe(self):
+        """One row per step: t, x_0 … x_{k−1}, P_00 … (the CSV of `latent kf`; needs pandas)."""
+        import pandas as pd
+
+        cols = {"t": self.t}
+        k = self.x.shape[1]
+        for i in range(k):
+            cols[f"x_{i}"] = self.x[:, i]
+        for i in range(k):
+            cols[f"P_{i}{i}"] = self.P[:, i, i]
+        return pd.DataFrame(cols)
+
+    def _title(self) -> str:
+        return (f"{self.estimate} states: {self.x.shape[1]} states, {self.x.shape[0]} steps at "
+                f"{self.rate:g} Hz, log-likelihood {self.loglik:.6f} ({self.loglik_steps} steps "
+                f"counted), status {self.status}")
+
+    _head = ["state", "last x", "sd"]
+
+    def _rows(self):
+        return [[f"x_{i}", self.x[-1, i], _math.sqrt(self.P[-1, i, i])]
+                for i in range(self.x.shape[1])]
+
+    def __repr__(self) -> str:
+        return f"<latent.KalmanResult: {self._title()}>\n" + _table_text(self._head, self._rows())
+
+    def _repr_html_(self) -> str:
+        return _table_html(self._head, self._rows(), self._title())
 
 
 class Selection(_Result):
@@ -456,14 +536,35 @@ def _failed(status: str) -> bool:
 
 
 def fit(x: Any, model: Any, rate: float, weights: str = "diagonal", ci: Any = "asymptotic", *,
-        confidence: float = 0.95, robust: bool = False, efficiency: float = 0.6,
-        levels: Any = None, bootstrap_replicates: int = 100, seed: int = 1,
-        imu_constraints: bool = False, use_start: bool = False, max_iterations: int = 500,
-        threads: int = 0, unit: str = "") -> FitResult:
+        method: str = "gmwm", confidence: float = 0.95, robust: bool = False,
+        efficiency: float = 0.6, levels: Any = None, bootstrap_replicates: int = 100,
+        seed: int = 1, imu_constraints: bool = False, use_start: bool = False,
+        max_iterations: Optional[int] = None, threads: int = 0, unit: str = "") -> Any:
     series = _as_series(x)
     m = _as_model(model, rate)
+    if method in ("mle", "em"):
+        # `latent fit --method mle|em`: the CLI's usage checks, then the likelihood fit.
+        if robust:
+            raise ValueError("robust applies to method='gmwm' only")
+        if weights != "diagonal" or ci != "asymptotic" or levels is not None:
+            raise ValueError("weights, ci and levels apply to method='gmwm' only")
+        if imu_constraints:
+            raise ValueError("imu_constraints applies to method='gmwm' only")
+        iterations = 0 if max_iterations is None else int(max_iterations)
+        if max_iterations is not None and iterations < 1:
+            raise ValueError(f"max_iterations = {max_iterations}: expected an integer ≥ 1")
+        r = LikelihoodFitResult(_latent.likelihood_fit(series, m, float(rate), method,
+                                                       float(confidence), iterations, str(unit)))
+        if _failed(r.status):
+            err = EstimationError(f"{r.status} ({r.message})" if r.message else r.status)
+            err.result = r
+            raise err
+        return r
+    if method != "gmwm":
+        raise ValueError(f"method = {method!r}: expected 'gmwm', 'mle' or 'em'")
     a = _fit_args(weights, ci, confidence, robust, efficiency, levels, bootstrap_replicates, seed,
-                  imu_constraints, use_start, max_iterations, threads, unit)
+                  imu_constraints, use_start, 500 if max_iterations is None else max_iterations,
+                  threads, unit)
     r = FitResult(_latent.fit(series, m, float(rate), a))
     if _failed(r.status):
         err = EstimationError(f"{r.status} ({r.message})" if r.message else r.status)
@@ -491,6 +592,77 @@ def select(x: Any, maximal: Any, rate: float, criterion: str = "wvic", *,
         err.result = s
         raise err
     return s
+
+
+# ---------------------------------------------------------------------------------------------
+# State space: the Kalman filter and RTS smoother (C++ latent::statespace, `latent kf`)
+
+_KF_MATRICES = ("Phi", "Q", "H", "R", "x0", "P0", "F", "G", "Qc")
+
+
+def _as_observations(z: Any) -> np.ndarray:
+    """z as a C-contiguous float64 array, 1-D (n) or 2-D (n × m): `z` itself when it is one."""
+    if (isinstance(z, np.ndarray) and z.dtype == np.float64 and z.ndim in (1, 2)
+            and z.flags.c_contiguous):
+        return z
+    if isinstance(z, (str, bytes)):
+        raise ValueError("z: a string; expected a series or an n × m array of numbers")
+    a = np.asarray(z)  # a pandas Series or DataFrame gives its values
+    if a.dtype.kind == "O":
+        try:
+            a = a.astype(np.float64)
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"z: cannot read the values as numbers ({e})") from None
+    if a.dtype.kind not in "fiu":
+        raise ValueError(f"z: dtype {a.dtype}; expected real numbers (float or integer)")
+    if a.ndim not in (1, 2):
+        raise ValueError(f"z: shape {a.shape}; expected a 1-D series or an n × m array")
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _kf_matrix(v: Any, key: str) -> np.ndarray:
+    # As the CLI reads the YAML: a scalar is 1 × 1, a flat list a column, a list of rows a matrix.
+    try:
+        a = np.array(v, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"model: key '{key}': {e} (expected numbers)") from None
+    if a.ndim == 0:
+        a = a.reshape(1, 1)
+    elif a.ndim == 1:
+        a = a.reshape(-1, 1)
+    elif a.ndim != 2:
+        raise ValueError(f"model: key '{key}' has shape {a.shape}, expected a matrix")
+    return np.ascontiguousarray(a)
+
+
+def _kf_spec(model: Any) -> Dict[str, Any]:
+    """The model as the binding takes it: the keys of a `latent kf` model file."""
+    if isinstance(model, (Model, str)):
+        return {"model": model}
+    if not isinstance(model, dict):
+        raise TypeError(f"model: {type(model).__name__}; expected latent.Model, model text or a "
+                        "dict of matrices (Phi, Q, H, R, P0, ...)")
+    spec: Dict[str, Any] = {}
+    for k, v in model.items():
+        if k in _KF_MATRICES:
+            spec[k] = _kf_matrix(v, k)
+        elif k == "diffuse":
+            spec[k] = [bool(e) if isinstance(e, np.bool_) else e for e in
+                       (v.tolist() if isinstance(v, np.ndarray) else v)] \
+                if isinstance(v, (list, tuple, np.ndarray)) else v
+        else:
+            spec[k] = v
+    return spec
+
+
+def kalman_filter(model: Any, z: Any, rate: Optional[float] = None,
+                  smooth: bool = False) -> KalmanResult:
+    spec = _kf_spec(model)
+    if rate is None and isinstance(model, Model):
+        rate = model.rate
+    d = _latent.kalman_filter(spec, _as_observations(z), None if rate is None else float(rate),
+                              bool(smooth))
+    return KalmanResult(d)
 
 
 # ---------------------------------------------------------------------------------------------

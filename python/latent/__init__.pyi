@@ -172,6 +172,88 @@ class FitResult:
         """The parameter table (needs pandas)."""
     def _repr_html_(self) -> str: ...
 
+class LikelihoodFitResult:
+    """A fit by the Kalman-filter likelihood (latent.fit with method="mle" or "em"), as `latent
+    fit --method mle|em --json` reports it. method — "mle" or "em". params — one dict per
+    parameter like FitResult's: name, value (per sample; GM β [1/s]), se, lo, hi (MLE: intervals
+    from the observed information, computed on the unconstrained scale and mapped back, NaN where
+    not available; EM: always NaN — use method="mle" for intervals), unit, at_bound, identified
+    (always True), interval ("wald" or "none"). engineering — datasheet quantities (noise density
+    N [unit/√Hz], rate random walk K [unit·√Hz], correlation time T_c [s], …) with delta-method
+    se, lo, hi for MLE (NaN for EM). model — the fitted latent.Model (rate set). status — "ok",
+    "at_bound", … (not_converged and numerical_failure raise EstimationError); message. theta —
+    θ̂ (per sample); covariance — Cov(θ̂) (MLE; None for EM). loglik — the log-likelihood at θ̂
+    (exact diffuse initialisation for RW). iterations — BFGS iterations (MLE) or EM/SQUAREM
+    iterations (EM); evaluations — likelihood passes (MLE) or E-steps, each a Kalman filter + RTS
+    smoother pass (EM); observations — observations in the likelihood (MLE; None for EM);
+    loglik_trace — the log-likelihood before each M-step (EM; None for MLE). mean_removed,
+    removed_mean [unit] — for a model without a level-carrying component (RW, RC, DR) the sample
+    mean is removed before the likelihood. rate [Hz]; unit; n; confidence; elapsed_s [s]."""
+
+    method: str
+    status: str
+    message: str
+    model: Model
+    params: List[Dict[str, Any]]
+    engineering: List[Dict[str, Any]]
+    theta: np.ndarray
+    covariance: Optional[np.ndarray]
+    loglik: float
+    iterations: int
+    evaluations: int
+    observations: Optional[int]
+    loglik_trace: Optional[np.ndarray]
+    mean_removed: bool
+    removed_mean: float
+    rate: float
+    unit: str
+    n: int
+    confidence: float
+    elapsed_s: float
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field; arrays as lists and the model as its text (ready for json.dumps)."""
+    def params_dataframe(self) -> "pandas.DataFrame":
+        """The parameter table (needs pandas)."""
+    def _repr_html_(self) -> str: ...
+
+class KalmanResult:
+    """States of a Kalman filter (latent.kalman_filter), as `latent kf --json` reports them.
+    estimate — "filtered" (x⁺_k = E[x_k | z_0..z_k]) or "smoothed" (RTS, E[x_k | z_0..z_{n−1}]).
+    t — time of each step [s] (k / rate). x — the states (n × k), in the units of the model's
+    states (for a latent process model: the signal unit, one state per RW/GM/AR1… component, in
+    the model's order; WN is the observation noise, not a state). P — their covariances
+    (n × k × k, the states' units squared; during an exact diffuse start P holds P_* + κP_∞ with
+    κ = 1e6). nis — normalised innovation squared νᵀS⁻¹ν per step (NaN where nothing was
+    observed or in the diffuse phase; ~ χ² with the number of observed components). loglik —
+    log-likelihood of z (prediction-error decomposition, exact diffuse initialisation for
+    diffuse states); loglik_steps — steps counted in it; observations — observed scalar
+    components counted; diffuse_steps — steps of the exact diffuse filter. status — "ok" (a
+    filter that lost definiteness raises EstimationError). rate [Hz]."""
+
+    estimate: str
+    t: np.ndarray
+    x: np.ndarray
+    P: np.ndarray
+    nis: np.ndarray
+    loglik: float
+    loglik_steps: int
+    observations: int
+    diffuse_steps: int
+    status: str
+    rate: float
+    @property
+    def variance(self) -> np.ndarray:
+        """The states' variances, the diagonals of P (n × k)."""
+    @property
+    def sd(self) -> np.ndarray:
+        """The states' standard deviations (n × k)."""
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field; arrays as lists (ready for json.dumps)."""
+    def to_dataframe(self) -> "pandas.DataFrame":
+        """One row per step: t, x_0 … x_{k−1}, P_00 … P_{k−1,k−1} (the columns of `latent kf`'s
+        CSV; needs pandas)."""
+    def _repr_html_(self) -> str: ...
+
 class Selection:
     """A model selection (latent.select). candidates — the ranking, one dict per distinct
     sub-model in rank order: rank (1 = smallest WVIC), text ("WN+RW+2*GM"), parameters,
@@ -248,13 +330,23 @@ def simulate(model: Union[Model, str], n: int, rate: Optional[float] = None,
     ValueError for a model without values, n < 1, or a simulation that overflows."""
 
 def fit(x: ArrayLike, model: Union[Model, str], rate: float, weights: str = "diagonal",
-        ci: Optional[str] = "asymptotic", *, confidence: float = 0.95, robust: bool = False,
-        efficiency: float = 0.6, levels: Union[None, int, Tuple[int, int]] = None,
-        bootstrap_replicates: int = 100, seed: int = 1, imu_constraints: bool = False,
-        use_start: bool = False, max_iterations: int = 500, threads: int = 0,
-        unit: str = "") -> FitResult:
+        ci: Optional[str] = "asymptotic", *, method: str = "gmwm", confidence: float = 0.95,
+        robust: bool = False, efficiency: float = 0.6,
+        levels: Union[None, int, Tuple[int, int]] = None, bootstrap_replicates: int = 100,
+        seed: int = 1, imu_constraints: bool = False, use_start: bool = False,
+        max_iterations: Optional[int] = None, threads: int = 0,
+        unit: str = "") -> Union[FitResult, LikelihoodFitResult]:
     """GMWM fit of a latent model to `x`, as `latent fit --model MODEL` computes it (same
     numbers with the same settings; the defaults are the CLI's).
+
+    method: "gmwm" (the default; returns a FitResult), or "mle" / "em" as `latent fit --method
+    mle|em` (returns a LikelihoodFitResult): maximum likelihood through the Kalman filter (BFGS,
+    intervals from the observed information at `confidence`), or Shumway–Stoffer EM through the
+    RTS smoother (SQUAREM-accelerated; no intervals; WN, RW, DR, AR1 and GM only). Both start from
+    the model's values when it has them (as the CLI does with them), otherwise from moment-based
+    guesses; x may contain NaN (missing samples); confidence, max_iterations (MLE: 500 BFGS
+    iterations; EM: 1000 iterations by default) and unit apply; weights, ci, levels, robust and
+    imu_constraints are GMWM settings and raise ValueError with "mle"/"em".
 
     x: samples [unit] at `rate` [Hz]; any 1-D array, list or pandas Series; finite, not
     constant. model: model text ("WN+RW+2*GM"; values are ignored unless use_start) or a
@@ -264,9 +356,9 @@ def fit(x: ArrayLike, model: Union[Model, str], rate: float, weights: str = "dia
     (bootstrap_replicates series, seeded by `seed`) or "none" (None). confidence: level of the
     intervals (0.95). robust, efficiency: robust GMWM (biweight WV). levels: fit WV levels 1..B
     (B) or A..B ((A, B)), 1-based. imu_constraints: AR1/MA1 coefficients in (0, 1). use_start:
-    start from the model's values. max_iterations: per optimisation. threads: OpenMP threads for
-    the bootstraps (0: all). unit: signal unit, substituted into the parameters' and datasheet
-    quantities' units.
+    start from the model's values. max_iterations: per optimisation (GMWM: 500). threads:
+    OpenMP threads for the bootstraps (0: all). unit: signal unit, substituted into the
+    parameters' and datasheet quantities' units.
 
     Returns a FitResult (params: per-sample values, se, lo, hi; model; status; objective; j_test;
     engineering: datasheet units). Raises ValueError for bad input (model text that does not
@@ -294,6 +386,37 @@ def select(x: ArrayLike, maximal: Union[Model, str], rate: float, criterion: str
     Returns a Selection (candidates: the ranking; fit: the selected model's FitResult). Raises
     ValueError for bad input (a maximal model of one component, more than 1024 candidates, …),
     EstimationError when the selected fit failed (`.result` holds the Selection)."""
+
+def kalman_filter(model: Union[Model, str, Dict[str, Any]], z: ArrayLike,
+                  rate: Optional[float] = None, smooth: bool = False) -> KalmanResult:
+    """Kalman filter (and, with smooth=True, RTS smoother) over the observations z, as `latent
+    kf --model FILE` computes it (same numbers; python/tests/test_statespace.py checks them).
+
+    model: the content of a `latent kf` model file —
+      * a latent process model observed directly: a latent.Model or model text with a value for
+        every parameter ("RW(gamma2=1e-6)+WN(sigma2=1e-4)", per sample; GM β [1/s]); RW states
+        start diffuse, AR1/GM from their stationary distribution, WN is the observation noise;
+        no DR. The same as the dict {"model": text, "rate": Hz}.
+      * a discrete model, a dict of Phi (k × k), Q (k × k, Cov of the process noise per step),
+        H (m × k; a flat list for m = 1), R (m × m, Cov of the observation noise), P0 (k × k),
+        and optionally x0 (k, zeros by default), diffuse (k booleans: diffuse prior), rate [Hz].
+      * a continuous model, a dict of F (k × k), Qc (q × q power spectral density, [state
+        unit²/s per unit of w]), optionally G (k × q, identity by default), H, R, P0, x0,
+        diffuse and dt [s] or rate [Hz]; discretised exactly (Van Loan) at the step 1/rate.
+      A scalar counts as 1 × 1 and a flat list as a column, as in the YAML file.
+    z: observations — 1-D (n steps of one component) or n × m (one column per row of H); any
+      array, list, pandas Series or DataFrame; NaN marks a missing component (skipped), ±Inf is
+      refused. rate [Hz]: the sampling rate (steps at t = k / rate [s]); default: the model's
+      own rate (a latent.Model's rate, or the dict's 'rate' / 'dt'), else 1 Hz; a rate that
+      differs from the dict's 'rate' / 'dt' is an error, as in the CLI. It sets the time axis
+      and, for a process model or a continuous one, the per-step dynamics.
+
+    Returns a KalmanResult (x: n × k states, P: n × k × k covariances, nis, loglik, …). Raises
+    ValueError with the CLI's messages ("model" in place of the model file's name, "z" in place
+    of the data file's) for a model text that does not parse or has no values, matrices of the
+    wrong shape or that are not covariances, a z whose columns do not match H, ±Inf in z;
+    EstimationError when the filter lost definiteness (S not positive definite) or the smoother
+    failed. Runs without the GIL."""
 
 # ---------------------------------------------------------------------------------------------
 # Navigation: RTKLIB (demo5) logs and the recorded-drive import (C++ latent::nav,

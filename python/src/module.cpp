@@ -11,4 +11,5 @@ PYBIND11_MODULE(_latent, m) {
   latent::python::bind_variance(m);
   latent::python::bind_gmwm(m);
   latent::python::bind_nav(m);
+  latent::python::bind_statespace(m);
 }
