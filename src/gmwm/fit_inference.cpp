@@ -498,14 +498,21 @@ void infer(const InferenceInput& in, Fit& out) {
       if (d == process::Domain::positive && !(pe.ci_high <= 100 * pe.ci_low)) wide = true;
       profiled.push_back(c);
     }
-    // Other minima of T within the 1-D cut whose parameters leave the Wald intervals.
+    // Other minima of T inside the joint confidence set {θ : T(θ) − min T ≤ χ²_{p, 1−α}} (p: the
+    // free parameters) whose parameters leave the Wald intervals. The joint cut, not the 1-D one:
+    // when identification is weak only the joint set keeps its level (Stock and Wright 2000); with
+    // the 1-D cut the fits left ok covered the true β in 498 of 558 intervals and the RW in 43 of
+    // 56 (identifiability Monte Carlo, R = 200; docs/validation.md).
     const double cut1 = chi2_quantile(1 - in.opt.alpha, 1.0);
+    const double cut_joint = chi2_quantile(
+        1 - in.opt.alpha, static_cast<double>(std::max<std::size_t>(profiled.size(), 1)));
     auto explored = explore_gm_scales(crit);
+    const std::size_t n_minima = explored.size();  // explored[0, n_minima): the restarts' minima
     double t_cut = jt.t_min;
     for (const auto& e : explored) t_cut = std::min(t_cut, e.t);
     bool other_minimum = false;
     for (const auto& e : explored) {
-      if (!(e.t - t_cut <= cut1)) continue;
+      if (!(e.t - t_cut <= cut_joint)) continue;
       for (Eigen::Index i = 0; i < p; ++i) {
         const auto c = pmap[static_cast<std::size_t>(i)];
         const auto& pe = out.parameters[static_cast<std::size_t>(i)];
@@ -539,9 +546,14 @@ void infer(const InferenceInput& in, Fit& out) {
         pe.profile = true;
         bool open = prof[q].low_open || prof[q].high_open;
         // Every explored point inside the cut belongs to the confidence set: its value of this
-        // parameter is in the profile interval (another minimum makes the interval their hull).
-        for (const auto& e : explored) {
-          if (!(e.t - t_cut <= cut1)) continue;
+        // parameter is in the interval (another minimum makes the interval their hull). For the
+        // restarts' minima the joint cut, as above: they are where another valley lies, and the
+        // projection of the joint set is what covers there. For the profile's own points the
+        // 1-D cut (with the joint one there too, the WN's intervals over-covered: 0.97 over all
+        // fits, against 0.94–0.95).
+        for (std::size_t x = 0; x < explored.size(); ++x) {
+          const auto& e = explored[x];
+          if (!(e.t - t_cut <= (x < n_minima ? cut_joint : cut1))) continue;
           pe.ci_low = std::min(pe.ci_low, e.theta(profiled[q]));
           pe.ci_high = std::max(pe.ci_high, e.theta(profiled[q]));
         }
@@ -587,7 +599,9 @@ void infer(const InferenceInput& in, Fit& out) {
       }
       if (wide && why.empty()) why = "a Wald interval spans more than two decades";
       if (other_minimum && why.empty())
-        why = "the criterion has another minimum within its χ²₁ cut, outside the Wald intervals";
+        why =
+            "the criterion has another minimum inside its joint 95 % set, outside the Wald "
+            "intervals";
       const std::string text =
           "weakly identified at N = " + std::to_string(in.wv.n) + ": " + why +
           (unbounded.empty() ? "" : "; not identified at this N: " + unbounded) +

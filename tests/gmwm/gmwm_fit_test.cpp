@@ -181,18 +181,23 @@ TEST(GmwmFit, IntervalsOfBoundedQuantitiesStayInTheirDomain) {
     const char* model;
     double rate_hz;
     std::uint64_t seed;
+    std::size_t n = 100000;
   };
   const Case cases[] = {
       {"WN(sigma2=1)+AR1(phi=0.999,sigma2=1e-3)", "WN+AR1", 1.0, 71},
       // β = 2e-4 /s at 1 Hz: φ = e^{−2e-4} ≈ 0.9998, T_c = 5000 samples (20 in the series). The
       // log-scale delta interval of φ gave [0.999728, 1.00004] here before the fix.
       {"WN(sigma2=1)+GM(beta=0.0002,sigma2_gm=0.1)", "WN+GM", 1.0, 1},
-      {"WN(sigma2=1)+GM(beta=0.02,sigma2_gm=0.2)+GM(beta=2,sigma2_gm=0.5)", "WN+2*GM", 100.0, 73},
+      // 200 correlation times of the slow GM: at 1e5 samples (20) the split between the two GMs
+      // is weakly identified (another minimum inside the joint confidence set), and the slow β's
+      // interval is then the whole domain, which this test is not about.
+      {"WN(sigma2=1)+GM(beta=0.02,sigma2_gm=0.2)+GM(beta=2,sigma2_gm=0.5)", "WN+2*GM", 100.0, 73,
+       1000000},
   };
   for (const auto& c : cases) {
     Model truth = Model::parse(c.truth);
     truth.set_rate_hz(c.rate_hz);
-    std::vector<double> x(100000);
+    std::vector<double> x(c.n);
     truth.simulate(c.seed, x);
     // Asymptotic intervals with both Ω, and basic-bootstrap intervals (on the transformed scale,
     // mapped back) with the diagonal Ω.

@@ -272,6 +272,11 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
             wn_all_cov += covered;
             wn_rel.push_back(std::abs(rep.value[i] / tv - 1));
           }
+          if (rep.status == Status::ok && !covered && std::getenv("LATENT_IDENT_MC_VERBOSE")) {
+            std::cout << "ok miss " << kCases[c].label << " N=" << kNs[ni]
+                      << " seed=" << seed_of(c, ni, r) << " " << rep.names[i] << " truth " << tv
+                      << " est " << rep.value[i] << " [" << rep.lo[i] << ", " << rep.hi[i] << "]\n";
+          }
           if (rep.status == Status::ok) {
             ++ok_n[i];
             ok_cov[i] += covered;
