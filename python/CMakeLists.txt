@@ -24,7 +24,7 @@ latent_set_warnings(latent_python_ext)
 
 # The pure-Python files next to the extension, copied at build time (an edit needs a build, not a
 # new configure).
-set(py_files __init__.py __init__.pyi py.typed)
+set(py_files __init__.py __init__.pyi py.typed fleet.py)
 set(copied "")
 foreach(f IN LISTS py_files)
   add_custom_command(OUTPUT ${LATENT_PYTHON_PACKAGE_DIR}/${f}

@@ -12,6 +12,7 @@ packages=(
   clang clang-14 libclang-rt-14-dev libfuzzer-14-dev clang-format
   python3 python3-numpy python3-matplotlib bc time
   pybind11-dev python3-pybind11 python3-dev python3-pytest python3-pandas
+  python3-dask python3-distributed
   liblz4-dev libbz2-dev libsqlite3-dev
   python3-rosbag python3-roslz4 python3-sensor-msgs python3-geometry-msgs python3-std-msgs
   chromium

@@ -33,6 +33,7 @@ __all__ = [
     "KalmanResult",
     "LikelihoodFitResult",
     "Model",
+    "Recording",
     "RtklibImuLog",
     "RtklibSolutions",
     "RtklibTimeTag",
@@ -47,6 +48,7 @@ __all__ = [
     "imu_samples",
     "kalman_filter",
     "read_rtklib_imu_csv",
+    "read_series",
     "read_rtklib_pos",
     "read_rtklib_time_tag",
     "rtklib_time_at",
@@ -782,6 +784,52 @@ def align_static_then_course(imu: ImuSamples, gnss: GnssFixes, static_speed_m_s:
         imu, gnss, float(static_speed_m_s), float(moving_speed_m_s),
         _as_vector3(lever_arm_b, "lever_arm_b")))
 
+
+
+# ---------------------------------------------------------------------------------------------
+# Recordings (the io module)
+
+
+class Recording(_Result):
+    """The columns of one recording file, as the CLI reads its input (see latent.read_series)."""
+
+    _fields = ("path", "format", "rows", "names", "units", "rate", "rate_from_time_column",
+               "warnings", "data")
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.data[name]
+
+    def to_dataframe(self) -> Any:
+        """The columns as a pandas DataFrame (pandas is an optional dependency)."""
+        import pandas as pd
+        return pd.DataFrame({k: self.data[k] for k in self.names})
+
+    def __repr__(self) -> str:
+        cols = ", ".join(f"{n} [{u}]" if u else n for n, u in zip(self.names, self.units))
+        return (f"<latent.Recording {self.path!r}: {self.format}, {self.rows} rows at "
+                f"{_fmt(self.rate)} Hz: {cols}>")
+
+
+def read_series(path: Any, *, format: str = "auto", columns: Any = None,
+                time_column: Any = None, rate: Optional[float] = None, raw_dtype: str = "f64",
+                raw_columns: int = 1, unit: Optional[str] = None, delimiter: Optional[str] = None,
+                header: bool = True, topic: Optional[str] = None) -> Recording:
+    p = _path(path)
+    if columns is not None and not isinstance(columns, str):
+        columns = ",".join(str(c) for c in columns)
+    r = _latent.read_series(p, str(format), columns or "",
+                            "" if time_column is None else str(time_column),
+                            None if rate is None else float(rate), str(raw_dtype),
+                            int(raw_columns), unit or "", delimiter or "", bool(header),
+                            topic or "")
+    cols = r["columns"]
+    rates = sorted({c["rate"] for c in cols})
+    return Recording({
+        "path": r["path"], "format": r["format"], "rows": int(r["rows"]),
+        "names": [c["name"] for c in cols], "units": [c["unit"] for c in cols],
+        "rate": rates[0] if len(rates) == 1 else rates,
+        "rate_from_time_column": bool(r["rate_from_time_column"]),
+        "warnings": list(r["warnings"]), "data": {c["name"]: c["samples"] for c in cols}})
 
 
 # The reference text lives once, in the stubs (__init__.pyi); help() reads __doc__, so the

@@ -552,6 +552,44 @@ class Alignment:
 
 PathLike = Union[str, bytes, "os.PathLike[str]"]
 
+class Recording:
+    """The columns of one recording file, as the CLI reads its input (see read_series)."""
+
+    path: str
+    format: str  # "csv", "npy", "raw", "ros1_bag" or "ros2_bag": the format actually read
+    rows: int
+    names: List[str]  # column names (a header's, or "0", "1", ... without one)
+    units: List[str]  # the header's units ("" = unknown)
+    rate: Union[float, List[float]]  # [Hz]; a list when the columns differ (bags)
+    rate_from_time_column: bool
+    warnings: List[str]  # jitter, gaps, a given rate that differs from the time column
+    data: Dict[str, np.ndarray]  # name -> float64 samples
+
+    def __getitem__(self, name: str) -> np.ndarray: ...
+    def to_dataframe(self) -> Any:
+        """The columns as a pandas DataFrame (needs pandas)."""
+    def to_dict(self) -> Dict[str, Any]: ...
+
+
+def read_series(path: PathLike, *, format: str = "auto", columns: Union[None, str, Sequence[Any]] = None,
+                time_column: Union[None, str, int] = None, rate: Optional[float] = None,
+                raw_dtype: str = "f64", raw_columns: int = 1, unit: Optional[str] = None,
+                delimiter: Optional[str] = None, header: bool = True,
+                topic: Optional[str] = None) -> Recording:
+    """Reads a recording as every `latent` verb reads its input (docs/data.md): CSV/TSV (.gz),
+    NumPy .npy (1-D or 2-D), raw .f32/.f64 binary, ROS 1 .bag and ROS 2 .db3 (by content).
+
+    format: "auto" (by extension, then content), "csv", "npy" or "raw" (the CLI's --format).
+    columns: names or 0-based indices, a list or "a,b" (default: every column but the time column).
+    time_column: the time column [s, or the unit of its header: ms, us, ns]; the rate is then
+        inferred from it, and a given `rate` that differs is a warning.
+    rate: sampling rate [Hz] (needed without a time column; bags have their stamps).
+    raw_dtype, raw_columns: a raw file's sample type ("f32", "f64") and values per row.
+    unit: the unit of every column (default: the header's). delimiter: ",", ";", "tab" or "space"
+    (default: detected). header=False: the first line is data. topic: a bag's topic.
+    Raises ValueError with the CLI's message (file, line, column, value, what was expected)."""
+
+
 def read_rtklib_pos(path: PathLike) -> RtklibSolutions:
     """Reads an RTKLIB position solution file (*.pos: GPST time stamps, latitude/longitude/height
     in degrees and metres): data lines "date time lat lon height Q ns sdn sde sdu sdne sdeu sdun

@@ -51,5 +51,6 @@ void bind_process(py::module_& m);
 void bind_gmwm(py::module_& m);
 void bind_nav(py::module_& m);
 void bind_statespace(py::module_& m);
+void bind_io(py::module_& m);
 
 }  // namespace latent::python

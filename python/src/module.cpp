@@ -11,5 +11,6 @@ PYBIND11_MODULE(_latent, m) {
   latent::python::bind_variance(m);
   latent::python::bind_gmwm(m);
   latent::python::bind_nav(m);
+  latent::python::bind_io(m);
   latent::python::bind_statespace(m);
 }

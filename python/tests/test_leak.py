@@ -23,7 +23,7 @@ MEASURE = textwrap.dedent("""
     kept = []
     if what == "wv":
         x = latent.simulate("WN(sigma2=1)+RW(gamma2=1e-4)", n=10_000, rate=1.0, seed=2)
-        calls, warm = 2000, 200
+        calls, warm = 4000, 200
         def call():
             return latent.wavelet_variance(x, 1.0)
     else:
@@ -56,14 +56,16 @@ def growth(what: str, keep: bool = False) -> int:
 
 
 def test_wavelet_variance_does_not_leak():
-    # 2000 calls on 1e4 samples. Bound: 2 MiB. One call allocates a pyramid buffer of the input's
+    # 4000 calls on 1e4 samples. Bound: 2 MiB. One call allocates a pyramid buffer of the input's
     # size (80 kB) and returns a result of about 1.9 kB (7 arrays of 12 levels and their Python
-    # objects, measured with tracemalloc). Leaking either on every call grows the RSS by
-    # 2000 × 80 kB = 160 MB or 2000 × 1.9 kB ≈ 3.9 MB, both above the bound (the control below
-    # shows the second); in the steady state the growth is allocator noise of a few pages
-    # (0 bytes measured here).
+    # objects, measured with tracemalloc). Leaking either on every call allocates
+    # 4000 × 80 kB = 320 MB or 4000 × 1.9 kB ≈ 7.7 MB, both above the bound (the control below
+    # shows the second). Part of a retained result's memory comes from heap the warm-up freed, so
+    # the RSS sees less than the allocation: with 2000 calls it saw 2.08 MB of 3.9 MB, under the
+    # bound once the package grew (a fleet module). In the steady state the growth is allocator
+    # noise of a few pages (0 bytes measured here).
     g = growth("wv")
-    assert g < BOUND, f"RSS grew by {g} bytes over 2000 calls"
+    assert g < BOUND, f"RSS grew by {g} bytes over 4000 calls"
 
 
 def test_control_retained_results_exceed_the_bound():

@@ -1,0 +1,170 @@
+"""Fleets of recordings on Dask: one GMWM fit (or model selection) per file and column.
+
+    import latent.fleet
+    table = latent.fleet.calibrate(paths, rate=100, model="WN+RW+GM")   # a LocalCluster
+    table = latent.fleet.calibrate(paths, 100, "WN+RW+GM", client="tcp://scheduler:8786")
+    table = latent.fleet.calibrate(paths, 100, "WN+RW+GM", client="serial")   # no Dask
+
+Each file is one task: the worker reads it (arrays travel as file paths, never as pickles), fits
+every selected column and returns one row per column. A file that cannot be read gives one row
+with its error, a column whose fit fails gives its row with the error; the fleet never stops for
+them. The rows come back in the order of `paths` (then of the file's columns), so the table does
+not depend on the cluster, and the serial path gives the same numbers (the same function runs).
+
+Dask (Debian's python3-dask and python3-distributed) is needed only for a cluster; pandas only for
+the DataFrame (otherwise a list of dicts). A script that lets calibrate start its LocalCluster
+must call it under `if __name__ == "__main__":` (Dask's worker processes import the main module
+again; without the guard they never start).
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from typing import Any, Dict, Iterable, List, Optional
+
+import latent
+
+__all__ = ["WORKER_ENV", "calibrate", "calibrate_file"]
+
+#: The environment of the LocalCluster's worker processes: one OpenMP thread each (a worker is one
+#: core; the library's parallel loops would otherwise oversubscribe the machine).
+WORKER_ENV = {"OMP_NUM_THREADS": "1"}
+
+# Columns every row has, before the parameters' (value, lo, hi) and the engineering quantities.
+ROW_FIELDS = ("file", "column", "unit", "rate", "n", "method", "model", "status", "message",
+              "error", "seconds")
+
+
+def _error_text(e: BaseException) -> str:
+    return f"{type(e).__name__}: {e}"
+
+
+def calibrate_file(path: str, rate: Optional[float], model: str, select: bool = False,
+                   read_options: Optional[Dict[str, Any]] = None,
+                   fit_options: Optional[Dict[str, Any]] = None) -> List[Dict[str, Any]]:
+    """The rows of one file: one per column (what every task of calibrate runs)."""
+    t0 = time.perf_counter()
+    base = {k: None for k in ROW_FIELDS}
+    base.update(file=str(path), method="select" if select else "fit")
+    try:
+        rec = latent.read_series(path, rate=rate, **(read_options or {}))
+    except Exception as e:  # noqa: BLE001 - reported in the row, never raised
+        row = dict(base, status="error", error=_error_text(e),
+                   seconds=time.perf_counter() - t0)
+        return [row]
+    rows = []
+    for name, unit in zip(rec.names, rec.units):
+        t1 = time.perf_counter()
+        x = rec.data[name]
+        col_rate = rec.rate if not isinstance(rec.rate, list) else None
+        row = dict(base, column=name, unit=unit, rate=col_rate, n=int(x.size))
+        try:
+            opts = dict(fit_options or {})
+            opts.setdefault("unit", unit)
+            if select:
+                sel = latent.select(x, model, col_rate, **opts)
+                fit = sel.fit
+            else:
+                fit = latent.fit(x, model, col_rate, **opts)
+            row.update(model=str(fit.model), status=fit.status, message=fit.message)
+            for p in fit.params:
+                row[p["name"]] = p["value"]
+                row[p["name"] + ".lo"] = p["lo"]
+                row[p["name"] + ".hi"] = p["hi"]
+            for q in fit.engineering:
+                key = f"{q['component']}.{q['name']}"
+                row[key] = q["value"]
+                row[key + ".lo"] = q["lo"]
+                row[key + ".hi"] = q["hi"]
+        except Exception as e:  # noqa: BLE001
+            result = getattr(e, "result", None)
+            row.update(status=getattr(result, "status", "error"), error=_error_text(e))
+        row["seconds"] = time.perf_counter() - t1
+        rows.append(row)
+    return rows
+
+
+def _table(rows: List[Dict[str, Any]], as_dataframe: Optional[bool]) -> Any:
+    if as_dataframe is False:
+        return rows
+    try:
+        import pandas as pd
+    except ImportError:
+        if as_dataframe:
+            raise
+        return rows
+    keys: List[str] = list(ROW_FIELDS)
+    for r in rows:
+        for k in r:
+            if k not in keys:
+                keys.append(k)
+    return pd.DataFrame([{k: r.get(k, math.nan) for k in keys} for r in rows], columns=keys)
+
+
+def calibrate(paths: Iterable[Any], rate: Optional[float] = None, model: str = "WN+RW+GM", *,
+              select: bool = False, client: Any = None, n_workers: Optional[int] = None,
+              read_options: Optional[Dict[str, Any]] = None, progress: bool = False,
+              as_dataframe: Optional[bool] = None, **fit_options: Any) -> Any:
+    """Fits (or, with select=True, selects from the maximal model) every column of every file.
+
+    paths: recording files (CSV/TSV (.gz), .npy, raw, ROS bags: what latent.read_series reads).
+    rate: sampling rate [Hz] (None: from each file's time column, read_options["time_column"]).
+    model: the model text of latent.fit (with select=True, the maximal model of latent.select).
+    client: None: a dask.distributed LocalCluster of n_workers processes (default: the CPU count),
+        closed afterwards; a dask.distributed.Client; a scheduler address ("tcp://host:8786");
+        "serial": the same per-file function in this process, without Dask.
+    read_options: keywords of latent.read_series (columns, time_column, format, unit, ...).
+    fit_options: keywords of latent.fit (or latent.select): weights, ci, levels, seed, ...
+    Returns one row per file and column (a pandas DataFrame, or a list of dicts without pandas or
+    with as_dataframe=False): file, column, unit, rate [Hz], n, method, model (fitted), status,
+    message, error (None, or the exception's type and message), seconds (of that column's fit), then
+    each parameter with its interval (name, name.lo, name.hi) and the engineering quantities
+    ("component.name", datasheet units). Failures are rows, never exceptions.
+    """
+    paths = [str(p) for p in paths]
+    args = (rate, model, bool(select), read_options, fit_options)
+    results: List[Optional[List[Dict[str, Any]]]] = [None] * len(paths)
+
+    def report(done: int) -> None:
+        if progress:
+            print(f"latent.fleet: {done}/{len(paths)} files", file=sys.stderr, flush=True)
+
+    if client == "serial":
+        for i, p in enumerate(paths):
+            results[i] = calibrate_file(p, *args)
+            report(i + 1)
+        return _table([r for rs in results for r in rs], as_dataframe)
+
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    own_cluster = own_client = None
+    if client is None:
+        import os
+        own_cluster = LocalCluster(n_workers=n_workers or os.cpu_count() or 1,
+                                   threads_per_worker=1, processes=True, dashboard_address=None,
+                                   env=WORKER_ENV)
+        client = own_client = Client(own_cluster)
+    elif isinstance(client, str):
+        client = own_client = Client(client)
+    try:
+        futures = [client.submit(calibrate_file, p, *args, key=f"latent-fleet-{i}-{p}", pure=False)
+                   for i, p in enumerate(paths)]
+        index = {f.key: i for i, f in enumerate(futures)}
+        done = 0
+        for fut in as_completed(futures):
+            i = index[fut.key]
+            try:
+                results[i] = fut.result()
+            except Exception as e:  # noqa: BLE001 - a worker lost, a task killed, ...
+                results[i] = [dict({k: None for k in ROW_FIELDS}, file=paths[i],
+                                   method="select" if select else "fit", status="error",
+                                   error=_error_text(e))]
+            done += 1
+            report(done)
+    finally:
+        if own_client is not None:
+            own_client.close()
+        if own_cluster is not None:
+            own_cluster.close()
+    return _table([r for rs in results for r in rs], as_dataframe)
