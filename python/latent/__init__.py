@@ -33,6 +33,7 @@ __all__ = [
     "KalmanResult",
     "LikelihoodFitResult",
     "Model",
+    "PooledFitResult",
     "Recording",
     "RtklibImuLog",
     "RtklibSolutions",
@@ -42,6 +43,7 @@ __all__ = [
     "align_static_then_course",
     "allan",
     "fit",
+    "fit_pooled",
     "gnss_fixes",
     "gnss_from_rtklib",
     "imu_from_rtklib",
@@ -570,6 +572,59 @@ def fit(x: Any, model: Any, rate: float, weights: str = "diagonal", ci: Any = "a
     r = FitResult(_latent.fit(series, m, float(rate), a))
     if _failed(r.status):
         err = EstimationError(f"{r.status} ({r.message})" if r.message else r.status)
+        err.result = r
+        raise err
+    return r
+
+
+class PooledFitResult(_Result):
+    """One model for several recordings of a sensor (see latent.fit_pooled)."""
+
+    _fields = ("fit", "replicates", "bootstrap_replicates", "stationarity_test")
+
+    def __init__(self, d: Dict[str, Any]):
+        super().__init__(d)
+        self.fit = FitResult(d["fit"])
+        self.replicates = [dict(r, wv=WaveletVarianceResult(r["wv"])) for r in d["replicates"]]
+
+    def to_dict(self) -> Dict[str, Any]:
+        out = super().to_dict()
+        out["fit"] = self.fit.to_dict()
+        out["replicates"] = [dict({k: _plain(v) for k, v in r.items() if k != "wv"},
+                                  wv=r["wv"].to_dict()) for r in self.replicates]
+        return out
+
+    def _summary(self) -> str:
+        t = self.stationarity_test
+        test = (f"; near-stationarity test p = {t['p_value']:.3g} (B = {t['replicates']}): "
+                + ("rejected" if t["rejected"] else "not rejected")) if t["computed"] else ""
+        return f"{len(self.replicates)} recordings, {sum(r['n'] for r in self.replicates)} samples{test}"
+
+    def __repr__(self) -> str:
+        return f"<latent.PooledFitResult: {self._summary()}>\n" + repr(self.fit)
+
+    def _repr_html_(self) -> str:
+        return f"<p>{_html.escape(self._summary())}</p>" + self.fit._repr_html_()
+
+
+def fit_pooled(xs: Any, model: Any, rate: float, weights: str = "diagonal",
+               ci: Any = "asymptotic", *, stationarity_test: bool = False,
+               stationarity_replicates: int = 100, confidence: float = 0.95,
+               robust: bool = False, efficiency: float = 0.6, levels: Any = None,
+               bootstrap_replicates: int = 100, seed: int = 1, imu_constraints: bool = False,
+               use_start: bool = False, max_iterations: int = 500, threads: int = 0,
+               unit: str = "") -> PooledFitResult:
+    if isinstance(xs, (str, bytes)) or not hasattr(xs, "__len__"):
+        raise TypeError("xs: expected a sequence of series (one per recording)")
+    series = [_as_series(x, f"xs[{i}]") for i, x in enumerate(xs)]
+    m = _as_model(model, rate)
+    a = _fit_args(weights, ci, confidence, robust, efficiency, levels, bootstrap_replicates, seed,
+                  imu_constraints, use_start, max_iterations, threads, unit)
+    r = PooledFitResult(_latent.fit_pooled(series, m, float(rate), a, bool(stationarity_test),
+                                           int(stationarity_replicates)))
+    if _failed(r.fit.status):
+        err = EstimationError(f"{r.fit.status} ({r.fit.message})" if r.fit.message
+                              else r.fit.status)
         err.result = r
         raise err
     return r

@@ -366,6 +366,34 @@ def fit(x: ArrayLike, model: Union[Model, str], rate: float, weights: str = "dia
     when the fit did not converge or produced NaN/Inf (status not_converged /
     numerical_failure; `.result` holds the fit)."""
 
+class PooledFitResult:
+    """One model for several recordings of a sensor (MGMWM, docs/gmwm.md): see fit_pooled."""
+
+    fit: FitResult  # the pooled estimate, as a single fit (wv: the longest recording's)
+    replicates: List[Dict[str, Any]]  # per recording: n, objective_at_pooled, model and status
+    # of its fit alone, objective, wv (its own WaveletVarianceResult)
+    bootstrap_replicates: int  # usable resamples behind ci="bootstrap" intervals
+    stationarity_test: Dict[str, Any]  # computed, statistic (Q̂), replicates (B), p_value,
+    # rejected (p ≤ alpha: the recordings are not one process), alpha
+
+    def to_dict(self) -> Dict[str, Any]: ...
+
+
+def fit_pooled(xs: Sequence[ArrayLike], model: Union[Model, str], rate: float,
+               weights: str = "diagonal", ci: str = "asymptotic", *,
+               stationarity_test: bool = False, stationarity_replicates: int = 100,
+               confidence: float = 0.95, robust: bool = False, efficiency: float = 0.6,
+               levels: Any = None, bootstrap_replicates: int = 100, seed: int = 1,
+               imu_constraints: bool = False, use_start: bool = False, max_iterations: int = 500,
+               threads: int = 0, unit: str = "") -> PooledFitResult:
+    """One GMWM model for two or more recordings of the same sensor (`latent fit FILE... --pool`):
+    one θ minimising the sum of the recordings' objectives, each on its own levels (lengths may
+    differ), at one rate [Hz]. ci="bootstrap" resamples the recordings. stationarity_test=True
+    adds the near-stationarity test (H0: one process in every recording; a parametric bootstrap
+    of stationarity_replicates sets). The other arguments are latent.fit's. Raises ValueError for
+    fewer than two recordings or what fit refuses in any of them (the message names it)."""
+
+
 def select(x: ArrayLike, maximal: Union[Model, str], rate: float, criterion: str = "wvic", *,
            optimism: str = "asymptotic", optimism_replicates: int = 100,
            weights: str = "diagonal", ci: Optional[str] = "asymptotic",

@@ -11,6 +11,7 @@
 #include "latent/core/error.hpp"
 #include "latent/core/series.hpp"
 #include "latent/gmwm/fit.hpp"
+#include "latent/gmwm/pooled.hpp"
 #include "latent/gmwm/select.hpp"
 #include "latent/process/model.hpp"
 
@@ -303,6 +304,58 @@ py::dict select(const InputArray& x, const process::Model& maximal, double rate_
 
 }  // namespace
 
+// latent.fit_pooled: `latent fit FILE... --pool [--stationarity-test]` on arrays.
+py::dict fit_pooled(const std::vector<InputArray>& xs, const process::Model& model, double rate_hz,
+                    const FitArgs& a, bool stationarity_test, int stationarity_replicates) {
+  std::vector<SeriesView> views;
+  const std::string unit = a.unit;
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    views.push_back(
+        SeriesView{samples_of(xs[i], "xs[" + std::to_string(i) + "]"), rate_hz, unit, "x"});
+  require_valid_rate(rate_hz, "rate");
+  if (stationarity_replicates < 1)
+    throw InvalidArgument("stationarity_replicates = " + std::to_string(stationarity_replicates) +
+                          ": expected ≥ 1");
+  gmwm::PooledOptions o;
+  o.fit = options(a);
+  o.stationarity_test = stationarity_test;
+  o.stationarity_replicates = stationarity_replicates;
+  const process::Model m(model);
+  gmwm::PooledFit p;
+  {
+    py::gil_scoped_release unlocked;
+    p = gmwm::fit_pooled(views, m, o);
+  }
+  py::dict d;
+  d["fit"] = fit_dict(p.fit);
+  py::list reps;
+  for (std::size_t i = 0; i < p.replicates.size(); ++i) {
+    const auto& r = p.replicates[i];
+    py::dict e;
+    e["n"] = views[i].size();
+    e["objective_at_pooled"] = p.replicate_objectives[i];
+    process::Model alone(r.model);
+    alone.set_rate_hz(r.rate_hz);
+    e["model"] = py::cast(std::move(alone));
+    e["status"] = std::string(to_string(r.status));
+    e["objective"] = r.objective;
+    py::dict wv = wavelet_variance_dict(r.wv);
+    e["wv"] = wv;
+    reps.append(std::move(e));
+  }
+  d["replicates"] = reps;
+  d["bootstrap_replicates"] = p.bootstrap_replicates;
+  py::dict t;
+  t["computed"] = p.stationarity.computed;
+  t["statistic"] = p.stationarity.statistic;
+  t["replicates"] = p.stationarity.replicates;
+  t["p_value"] = p.stationarity.p_value;
+  t["rejected"] = p.stationarity.rejected;
+  t["alpha"] = o.fit.alpha;
+  d["stationarity_test"] = t;
+  return d;
+}
+
 void bind_gmwm(py::module_& m) {
   py::class_<FitArgs>(m, "_FitArgs")
       .def(py::init<>())
@@ -322,6 +375,8 @@ void bind_gmwm(py::module_& m) {
       .def_readwrite("threads", &FitArgs::threads)
       .def_readwrite("unit", &FitArgs::unit);
   m.def("fit", &fit, py::arg("x").noconvert(), py::arg("model"), py::arg("rate"), py::arg("args"));
+  m.def("fit_pooled", &fit_pooled, py::arg("xs").noconvert(), py::arg("model"), py::arg("rate"),
+        py::arg("args"), py::arg("stationarity_test"), py::arg("stationarity_replicates"));
   m.def("select", &select, py::arg("x").noconvert(), py::arg("maximal"), py::arg("rate"),
         py::arg("args"), py::arg("criterion"), py::arg("optimism"), py::arg("optimism_replicates"));
 }
