@@ -37,6 +37,17 @@ endforeach()
 add_custom_target(latent_python ALL DEPENDS ${copied})
 add_dependencies(latent_python latent_python_ext)
 
+# `cmake --install <build> --component python` puts the package where Debian's interpreter looks
+# for locally installed packages: <prefix>/lib/python3.X/dist-packages, i.e. with the default prefix
+# /usr/local the /usr/local/lib/python3.11/dist-packages on /usr/bin/python3's sys.path (Debian's
+# posix_local scheme; /usr/lib/python3/dist-packages is left to dpkg). Relative, so --prefix works.
+set(LATENT_PYTHON_INSTALL_DIR
+  "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+  CACHE STRING "Install directory of the Python package, relative to CMAKE_INSTALL_PREFIX")
+install(TARGETS latent_python_ext LIBRARY DESTINATION ${LATENT_PYTHON_INSTALL_DIR}/latent
+  COMPONENT python)
+install(FILES ${copied} DESTINATION ${LATENT_PYTHON_INSTALL_DIR}/latent COMPONENT python)
+
 if(LATENT_BUILD_TESTS)
   # One ctest test per pytest file (label "python"). They run the package from the build tree and
   # compare it with the CLI of the same build (LATENT_CLI). The working directory is the build
@@ -51,4 +62,11 @@ if(LATENT_BUILD_TESTS)
     set_tests_properties(python_${name} PROPERTIES LABELS python
       ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;LATENT_CLI=$<TARGET_FILE:latent_cli>")
   endforeach()
+  # The install: into a fresh prefix, then imported from outside the source and build trees with
+  # only that prefix on the path (the extension must carry no RPATH into the build tree that it
+  # needs, and every file of the package must be installed).
+  add_test(NAME python_install
+    COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPYTHON=${Python3_EXECUTABLE}
+            -DDIR=${LATENT_PYTHON_INSTALL_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+  set_tests_properties(python_install PROPERTIES LABELS python)
 endif()

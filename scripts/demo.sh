@@ -7,7 +7,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 cmake --preset release >/dev/null
-cmake --build --preset release --target latent_cli
+cmake --build --preset release --target latent_cli latent_python
+# The Python package, for Debian's /usr/bin/python3: into /usr/local/lib/python3.X/dist-packages
+# (on that interpreter's path; README "Python"), so that `import latent` works right after this.
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+$SUDO cmake --install build/release --component python
+(cd / && /usr/bin/python3 -c "import latent; print('Python: latent', latent.__version__, 'from', latent.__file__)")
 latent=build/release/latent
 out=out/demo
 mkdir -p "$out"
