@@ -281,35 +281,6 @@ py::dict kalman_filter(const py::dict& spec, const ObsArray& z, std::optional<do
 
 // --- latent.fit(method="mle" | "em") ----------------------------------------------------------
 
-std::vector<std::string> labels_of(const process::Model& m) {
-  std::map<std::string, int> count, seen;
-  for (std::size_t k = 0; k < m.size(); ++k) ++count[std::string(m[k].code())];
-  std::vector<std::string> labels;
-  for (std::size_t k = 0; k < m.size(); ++k) {
-    const std::string code(m[k].code());
-    labels.push_back(count[code] > 1 ? code + "[" + std::to_string(++seen[code]) + "]" : code);
-  }
-  return labels;
-}
-
-std::string with_signal_unit(std::string u, const std::string& signal) {
-  const std::string mark = "◇";
-  const std::string rep = signal.empty()                          ? std::string("unit")
-                          : signal.find('/') != std::string::npos ? "(" + signal + ")"
-                                                                  : signal;
-  for (auto p = u.find(mark); p != std::string::npos; p = u.find(mark, p + rep.size()))
-    u.replace(p, mark.size(), rep);
-  return u;
-}
-
-std::vector<std::string> units_of(const process::Model& m, const std::string& signal) {
-  std::vector<std::string> units;
-  for (std::size_t k = 0; k < m.size(); ++k)
-    for (const auto& info : m[k].parameter_info())
-      units.push_back(with_signal_unit(info.unit, signal));
-  return units;
-}
-
 // The datasheet quantities of a fitted model, as `latent fit --method mle|em` reports them:
 // delta-method SE from Cov(θ̂) (on the log scale for positive quantities); a quantity of one
 // parameter takes the image of that parameter's interval. No covariance: no intervals (NaN).
@@ -317,7 +288,7 @@ py::list engineering_list(const process::Model& m, const std::string& unit,
                           const Eigen::MatrixXd& cov, double confidence,
                           const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   py::list out;
-  const auto labels = labels_of(m);
+  const auto labels = component_labels(m);
   const double z = normal_quantile(0.5 + confidence / 2);
   Eigen::Index off = 0;
   for (std::size_t k = 0; k < m.size(); ++k) {
@@ -381,7 +352,7 @@ py::dict likelihood_fit(const InputArray& x, const process::Model& model, double
       py::gil_scoped_release unlocked;
       r = statespace::fit_mle(view, m, o);
     }
-    const auto units = units_of(r.model, u);
+    const auto units = parameter_units(r.model, u);
     py::list params;
     for (Eigen::Index i = 0; i < r.theta.size(); ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -424,7 +395,7 @@ py::dict likelihood_fit(const InputArray& x, const process::Model& model, double
       py::gil_scoped_release unlocked;
       r = statespace::fit_em(view, m, o);
     }
-    const auto units = units_of(r.model, u);
+    const auto units = parameter_units(r.model, u);
     py::list params;
     for (Eigen::Index i = 0; i < r.theta.size(); ++i) {
       const auto k = static_cast<std::size_t>(i);

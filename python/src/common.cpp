@@ -1,9 +1,11 @@
 #include "common.hpp"
 
 #include <cstring>
+#include <map>
 #include <new>
 
 #include "latent/core/error.hpp"
+#include "latent/process/model.hpp"
 
 namespace latent::python {
 
@@ -83,6 +85,38 @@ void register_errors(py::module_& m) {
       PyErr_SetString(estimation_error_type->ptr(), e.what());
     }
   });
+}
+
+// "WN", "GM[1]", "GM[2]": a component's code, with its rank where the code repeats.
+std::vector<std::string> component_labels(const process::Model& m) {
+  std::map<std::string, int> count, seen;
+  for (std::size_t k = 0; k < m.size(); ++k) ++count[std::string(m[k].code())];
+  std::vector<std::string> labels;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const std::string code(m[k].code());
+    labels.push_back(count[code] > 1 ? code + "[" + std::to_string(++seen[code]) + "]" : code);
+  }
+  return labels;
+}
+
+// A parameter's unit with the signal unit in place of ◇, as the CLI prints it: "(rad/s)²" for
+// "◇²" and "rad/s", "unit²" when the signal unit is unknown.
+std::string parameter_unit(std::string u, const std::string& signal) {
+  const std::string mark = "◇";
+  const std::string rep = signal.empty()                          ? std::string("unit")
+                          : signal.find('/') != std::string::npos ? "(" + signal + ")"
+                                                                  : signal;
+  for (auto p = u.find(mark); p != std::string::npos; p = u.find(mark, p + rep.size()))
+    u.replace(p, mark.size(), rep);
+  return u;
+}
+
+std::vector<std::string> parameter_units(const process::Model& m, const std::string& signal) {
+  std::vector<std::string> units;
+  for (std::size_t k = 0; k < m.size(); ++k)
+    for (const auto& info : m[k].parameter_info())
+      units.push_back(parameter_unit(info.unit, signal));
+  return units;
 }
 
 }  // namespace latent::python

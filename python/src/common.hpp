@@ -15,6 +15,9 @@
 namespace latent::variance {
 struct WaveletVariance;
 }
+namespace latent::process {
+class Model;
+}
 
 namespace latent::python {
 
@@ -34,6 +37,13 @@ py::array_t<double> to_numpy(const Eigen::MatrixXd& m);  // rows × cols, C orde
 py::array_t<double> to_numpy(const std::vector<double>& v);
 py::array_t<std::int64_t> to_numpy(const std::vector<std::int64_t>& v);
 py::array_t<std::int64_t> to_numpy(const Eigen::VectorXi& v);
+
+// "WN", "GM[1]", "GM[2]": each component's code, with its rank where the code repeats.
+std::vector<std::string> component_labels(const process::Model& m);
+// Each parameter's unit with the signal unit in place of ◇, as the CLI prints it: "(rad/s)²" for
+// "◇²" and "rad/s", "unit²" when the signal unit is unknown.
+std::string parameter_unit(std::string u, const std::string& signal);
+std::vector<std::string> parameter_units(const process::Model& m, const std::string& signal);
 
 // The dictionary of latent.wavelet_variance (also a fit's `wv`).
 py::dict wavelet_variance_dict(const variance::WaveletVariance& r);
