@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -598,10 +599,12 @@ void infer(const InferenceInput& in, Fit& out) {
                sci(r.critical) + ")";
       }
       if (wide && why.empty()) why = "a Wald interval spans more than two decades";
-      if (other_minimum && why.empty())
-        why =
-            "the criterion has another minimum inside its joint 95 % set, outside the Wald "
-            "intervals";
+      if (other_minimum && why.empty()) {
+        char level[32];
+        std::snprintf(level, sizeof level, "%g", 100.0 * (1.0 - in.opt.alpha));
+        why = std::string("the criterion has another minimum inside its joint ") + level +
+              " % confidence set, outside the Wald intervals";
+      }
       const std::string text =
           "weakly identified at N = " + std::to_string(in.wv.n) + ": " + why +
           (unbounded.empty() ? "" : "; not identified at this N: " + unbounded) +
