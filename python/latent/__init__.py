@@ -280,6 +280,16 @@ class _ParamTables:
         return [[e["component"], e["name"], e["symbol"], e["value"], e["lo"], e["hi"], e["unit"]]
                 for e in self.engineering]
 
+    def __repr__(self) -> str:
+        return (f"<latent.{type(self).__name__}: {self._summary()}>\n"
+                + _table_text(self._param_head, self._param_rows()) + "\n\n"
+                + _table_text(self._eng_head, self._eng_rows()))
+
+    def _repr_html_(self) -> str:
+        return (f"<p>{_html.escape(self._summary())}</p>"
+                + _table_html(self._param_head, self._param_rows(), "parameters (per sample)")
+                + _table_html(self._eng_head, self._eng_rows(), "datasheet quantities"))
+
 
 class FitResult(_ParamTables, _Result):
     """A GMWM fit (see latent.fit)."""
@@ -308,15 +318,6 @@ class FitResult(_ParamTables, _Result):
                 f"weights {self.weights}, levels {self.first_level}–{self.last_level}, "
                 f"objective {self.objective:.6g}, {jt}")
 
-    def __repr__(self) -> str:
-        return (f"<latent.FitResult: {self._summary()}>\n"
-                + _table_text(self._param_head, self._param_rows()) + "\n\n"
-                + _table_text(self._eng_head, self._eng_rows()))
-
-    def _repr_html_(self) -> str:
-        return (f"<p>{_html.escape(self._summary())}</p>"
-                + _table_html(self._param_head, self._param_rows(), "parameters (per sample)")
-                + _table_html(self._eng_head, self._eng_rows(), "datasheet quantities"))
 
 
 class LikelihoodFitResult(_ParamTables, _Result):
@@ -334,15 +335,6 @@ class LikelihoodFitResult(_ParamTables, _Result):
                 f"{self.status}{' (' + self.message + ')' if self.message else ''}; "
                 f"log-likelihood {self.loglik:.10g}, {self.iterations} iterations{mean}")
 
-    def __repr__(self) -> str:
-        return (f"<latent.LikelihoodFitResult: {self._summary()}>\n"
-                + _table_text(self._param_head, self._param_rows()) + "\n\n"
-                + _table_text(self._eng_head, self._eng_rows()))
-
-    def _repr_html_(self) -> str:
-        return (f"<p>{_html.escape(self._summary())}</p>"
-                + _table_html(self._param_head, self._param_rows(), "parameters (per sample)")
-                + _table_html(self._eng_head, self._eng_rows(), "datasheet quantities"))
 
 
 class KalmanResult(_Result):
