@@ -224,6 +224,15 @@ double Model::increment_mean() const {
   return s;
 }
 
+void Model::semivariogram(std::span<double> out) const {
+  std::fill(out.begin(), out.end(), 0.0);
+  std::vector<double> one(out.size());
+  for (const auto& c : components_) {
+    c->semivariogram(one);
+    for (std::size_t h = 0; h < out.size(); ++h) out[h] += one[h];
+  }
+}
+
 void Model::simulate(std::uint64_t seed, std::span<double> out,
                      std::vector<std::vector<double>>* components) const {
   for (const auto& c : components_) c->require_values("simulate");

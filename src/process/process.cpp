@@ -197,6 +197,28 @@ double Process::increment_autocovariance(std::int64_t h) const {
   return 2.0 * autocovariance(h) - autocovariance(h - 1) - autocovariance(h + 1);
 }
 
+void Process::semivariogram(std::span<double> out) const {
+  require_values("semivariogram");
+  if (out.empty()) return;
+  if (stationary()) {
+    const double g0 = autocovariance(0);
+    out[0] = 0.0;
+    for (std::size_t h = 1; h < out.size(); ++h)
+      out[h] = g0 - autocovariance(static_cast<std::int64_t>(h));
+    return;
+  }
+  // V(h) = Var(X_{t+h} − X_t) = Σ_{a,b=1..h} γ_Δ(a − b): V(h) − V(h−1) = γ_Δ(0) + 2 Σ_{m=1}^{h−1}
+  // γ_Δ(m).
+  out[0] = 0.0;
+  const double d0 = increment_autocovariance(0);
+  double tail = 0.0, v = 0.0;  // tail = Σ_{m=1}^{h−1} γ_Δ(m)
+  for (std::size_t h = 1; h < out.size(); ++h) {
+    if (h >= 2) tail += increment_autocovariance(static_cast<std::int64_t>(h - 1));
+    v += d0 + 2.0 * tail;
+    out[h] = 0.5 * v;
+  }
+}
+
 std::string Process::to_string() const {
   std::string s(code());
   if (!has_values()) return s;

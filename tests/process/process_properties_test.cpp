@@ -77,6 +77,35 @@ TEST(Increments, HaarWvFromIncrementAutocovariance) {
   }
 }
 
+TEST(Increments, HaarWvFromSemivariogram) {
+  // The Haar coefficient is aᵀX with a = ±1/τ on the two halves (Σa = 0), so
+  // ν(τ) = −Σ_{i,l} a_i a_l g(|i − l|) = −2 Σ_{h=1}^{τ−1} g(h) r(h)/τ², r(h) = 2 max(m − h, 0) −
+  // min(h, 2m − h) (the lag-h autocorrelation count of the ±1 filter). A drift's deterministic
+  // increment is not a variance: its ν is only its mean part. 1e-9 relative (O(τ) sums of g).
+  for (const auto& pt : points()) {
+    auto p = make(pt.code, pt.values, pt.rate);
+    std::vector<double> g(70);
+    p->semivariogram(g);
+    EXPECT_EQ(g[0], 0.0) << p->to_string();
+    for (long m = 1; m <= 32; m *= 2) {
+      double s = 0.0;
+      for (long h = 1; h < 2 * m; ++h) {
+        const double r = static_cast<double>(2 * std::max(m - h, 0L) - std::min(h, 2 * m - h));
+        s += g[static_cast<std::size_t>(h)] * r;
+      }
+      const double tau = 2.0 * static_cast<double>(m);
+      const double mean = p->increment_mean() * static_cast<double>(m * m) / tau;
+      const double nu = -2.0 * s / (tau * tau) + mean * mean;
+      const double expect = p->wavelet_variance(tau);
+      if (expect == 0.0) {
+        EXPECT_NEAR(nu, 0.0, 1e-15) << p->to_string();
+      } else {
+        EXPECT_LT(rel_err(nu, expect), 1e-9) << p->to_string() << " m=" << m;
+      }
+    }
+  }
+}
+
 TEST(Increments, VarianceOfLaggedDifferenceForStationary) {
   // Var(X_t − X_{t−h}) = Σ_{k,l<h} γ_Δ(k − l) must equal 2(γ(0) − γ(h)); 1e-11 relative.
   for (const auto& pt : points()) {

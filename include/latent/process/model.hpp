@@ -69,6 +69,8 @@ class Model {
   double autocovariance(std::int64_t h) const;
   double increment_autocovariance(std::int64_t h) const;
   double increment_mean() const;
+  // Sum of the components' semivariograms (Process::semivariogram), h = 0 .. out.size() − 1.
+  void semivariogram(std::span<double> out) const;
 
   // Simulates the sum into `out` (overwritten), each component from stream (seed, component index),
   // so the result is the same whatever the thread count. If `components` is non-null it receives

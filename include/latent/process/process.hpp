@@ -115,6 +115,12 @@ class Process {
   // Default (stationary X): 2γ(h) − γ(h−1) − γ(h+1).
   virtual double increment_autocovariance(std::int64_t h) const;
   virtual double increment_mean() const { return 0.0; }
+  // Semivariogram g(h) = ½ Var(X_{t+h} − X_t) for h = 0 .. out.size() − 1 (every process here has
+  // stationary increments, so g exists for the non-stationary ones too). Any zero-sum combination
+  // aᵀX has Var(aᵀX) = −Σ_{i,l} a_i a_l g(|i − l|): the regression module (GMWMX) works with g.
+  // Default: γ(0) − γ(h) for a stationary process, else from increment_autocovariance; processes
+  // whose γ(h) costs O(h) override it with an O(n) recursion.
+  virtual void semivariogram(std::span<double> out) const;
 
   // Exact simulation with stationary start (MATHS §1); ADDS the process to `out` (out[i] += x_i,
   // x_i never depends on the previous content of out, so summing components is order-exact).
