@@ -59,6 +59,7 @@ latent_module(gmwm DEPS latent::process latent::variance Ceres::ceres)
 latent_module(statespace DEPS latent::process fmt::fmt)
 latent_module(nav DEPS latent::statespace latent::io fmt::fmt)
 latent_module(calibrate DEPS latent::gmwm latent::io fmt::fmt)
+latent_module(regression DEPS latent::gmwm fmt::fmt)
 latent_module(report DEPS latent::core nlohmann_json::nlohmann_json)
 
 # The report inlines the pinned Vega, Vega-Lite and vega-embed builds (web/package-lock.json) and its
@@ -97,7 +98,7 @@ set_source_files_properties(src/report/assets.cpp PROPERTIES OBJECT_DEPENDS "${a
 add_library(latent INTERFACE)
 add_library(latent::latent ALIAS latent)
 target_link_libraries(latent INTERFACE latent::core latent::io latent::process latent::variance
-  latent::gmwm latent::statespace latent::nav latent::calibrate latent::report)
+  latent::gmwm latent::statespace latent::nav latent::calibrate latent::regression latent::report)
 
 add_subdirectory(apps/latent)
 latent_pch(latent_cli_lib cli ${LATENT_PCH_STD_HEADERS} ${LATENT_PCH_EIGEN_HEADERS} <fmt/format.h>

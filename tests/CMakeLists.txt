@@ -53,7 +53,7 @@ function(latent_module_tests module)
   endforeach()
 endfunction()
 
-foreach(module IN ITEMS core io process variance gmwm statespace nav calibrate cli report)
+foreach(module IN ITEMS core io process variance gmwm statespace nav calibrate regression cli report)
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${module})
     latent_module_tests(${module})
   endif()
