@@ -131,7 +131,9 @@ double parse_epoch_mjd(std::string_view raw) {
       if (!f) bad_epoch(raw, "the time is not HH:MM or HH:MM:SS (00:00 to 23:59:59)");
       fraction = *f;
     }
-    return civil_to_mjd(y, m, d) + fraction;
+    const double mjd = civil_to_mjd(y, m, d) + fraction;
+    if (mjd < 0.0 || mjd >= 100000.0) bad_epoch(raw, "outside 1858-11-17 (MJD 0) to 2132-09-01");
+    return mjd;
   }
   const auto v = gnss_detail::to_number(text);
   if (!v) bad_epoch(raw);

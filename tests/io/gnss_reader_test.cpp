@@ -427,7 +427,7 @@ TEST(GnssDates, ParseEpoch) {
   EXPECT_EQ(parse_epoch_mjd("2006-06-08T12:00"), 53894.5);
   EXPECT_EQ(parse_epoch_mjd("2006-06-08 18:00:00"), 53894.75);
   for (const char* bad : {"", "abc", "2005-02-30", "2005-3-13", "2005-03-13x", "2005-03-13T25:00",
-                          "nan", "2005", "2005.5", "-1", "1e6"}) {
+                          "nan", "2005", "2005.5", "-1", "1e6", "2450-03-03", "1858-11-16"}) {
     const std::string m = message_of<InvalidArgument>([&] { parse_epoch_mjd(bad); });
     EXPECT_THAT(m, HasSubstr(std::string("epoch \"") + bad + "\"")) << bad;
     EXPECT_THAT(m, HasSubstr("expected an ISO date YYYY-MM-DD")) << bad;

@@ -92,7 +92,7 @@ double ngl_date_to_mjd(std::string_view yymmmdd);
 // An epoch as the CLI takes it (--steps 2005-03-13,55000): an ISO date "YYYY-MM-DD" (at 00:00),
 // optionally with a time "THH:MM[:SS]" or " HH:MM[:SS]", or an MJD number ("55000", "55000.5").
 // InvalidArgument naming the text and both forms otherwise (also for a number in 1900–2100,
-// which looks like a year, and for MJDs outside 0–100000).
+// which looks like a year, and for epochs outside MJD 0–100000, 1858-11-17 to 2132-09-01).
 double parse_epoch_mjd(std::string_view text);
 
 }  // namespace latent::io
