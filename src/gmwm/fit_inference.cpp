@@ -33,6 +33,8 @@ double to_u(double v, process::Domain d) {
       return std::atanh(v);
     case process::Domain::unit:
       return std::log(v / (1 - v));
+    case process::Domain::matern_shape:
+      return std::log((v - process::kMaternShapeLow) / (process::kMaternShapeHigh - v));
     case process::Domain::real:
       return v;
   }
@@ -46,6 +48,9 @@ double from_u(double u, process::Domain d) {
       return std::tanh(u);
     case process::Domain::unit:
       return 1 / (1 + std::exp(-u));
+    case process::Domain::matern_shape:
+      return process::kMaternShapeLow +
+             (process::kMaternShapeHigh - process::kMaternShapeLow) / (1 + std::exp(-u));
     case process::Domain::real:
       return u;
   }
@@ -59,6 +64,9 @@ double dv_du(double v, process::Domain d) {
       return 1 - v * v;
     case process::Domain::unit:
       return v * (1 - v);
+    case process::Domain::matern_shape:
+      return (v - process::kMaternShapeLow) * (process::kMaternShapeHigh - v) /
+             (process::kMaternShapeHigh - process::kMaternShapeLow);
     case process::Domain::real:
       return 1;
   }
@@ -250,6 +258,11 @@ void infer(const InferenceInput& in, Fit& out) {
       bool b = (d == process::Domain::positive || d == process::Domain::real) && negligible;
       if (d == process::Domain::correlation) b = std::abs(v) > 1 - 1e-6;
       if (d == process::Domain::unit) b = v < 1e-6 || v > 1 - 1e-6;
+      if (d == process::Domain::matern_shape) {
+        const double w =
+            (v - process::kMaternShapeLow) / (process::kMaternShapeHigh - process::kMaternShapeLow);
+        b = w < 1e-6 || w > 1 - 1e-6;
+      }
       if (info[li].name == "beta") b = b || kind != GmDegeneracy::none || duplicate;
       at_bound[i] = b;
       any = any || b;

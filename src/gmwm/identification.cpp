@@ -65,6 +65,8 @@ double domain_edge(process::Domain d, bool upper) {
       return upper ? 1.0 : -1.0;
     case process::Domain::unit:
       return upper ? 1.0 : 0.0;
+    case process::Domain::matern_shape:
+      return upper ? process::kMaternShapeHigh : process::kMaternShapeLow;
     case process::Domain::real:
       break;
   }

@@ -16,5 +16,8 @@ std::unique_ptr<Process> make_ma1();
 std::unique_ptr<Process> make_arma11();
 std::unique_ptr<Process> make_random_constant();
 std::unique_ptr<Process> make_bias_instability();
+std::unique_ptr<Process> make_power_law();
+std::unique_ptr<Process> make_flicker();
+std::unique_ptr<Process> make_matern();
 
 }  // namespace latent::process::detail

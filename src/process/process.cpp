@@ -21,6 +21,8 @@ std::string_view domain_text(Domain d) {
       return "(-1, 1)";
     case Domain::unit:
       return "(0, 1)";
+    case Domain::matern_shape:
+      return "(0.5, 10)";
   }
   return "?";
 }
@@ -36,6 +38,8 @@ bool in_domain(double v, Domain d) {
       return v > -1.0 && v < 1.0;
     case Domain::unit:
       return v > 0.0 && v < 1.0;
+    case Domain::matern_shape:
+      return v > kMaternShapeLow && v < kMaternShapeHigh;
   }
   return false;
 }
@@ -115,6 +119,9 @@ Eigen::VectorXd Process::to_unconstrained() const {
       case Domain::unit:
         u[i] = std::log(v) - std::log1p(-v);
         break;
+      case Domain::matern_shape:
+        u[i] = std::log(v - kMaternShapeLow) - std::log(kMaternShapeHigh - v);
+        break;
     }
   }
   return u;
@@ -140,6 +147,9 @@ void Process::set_from_unconstrained(const Eigen::VectorXd& u) {
       case Domain::unit:
         v[i] = logistic(u[i]);
         break;
+      case Domain::matern_shape:
+        v[i] = kMaternShapeLow + (kMaternShapeHigh - kMaternShapeLow) * logistic(u[i]);
+        break;
     }
   }
   // An extreme u maps onto the boundary in floating point (tanh(20) == 1); set_values then
@@ -164,6 +174,10 @@ Eigen::VectorXd Process::d_values_d_unconstrained() const {
         break;
       case Domain::unit:
         d[i] = v * (1.0 - v);  // v = logistic u
+        break;
+      case Domain::matern_shape:  // v = a + (b − a) logistic u
+        d[i] =
+            (v - kMaternShapeLow) * (kMaternShapeHigh - v) / (kMaternShapeHigh - kMaternShapeLow);
         break;
     }
   }

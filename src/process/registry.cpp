@@ -26,6 +26,9 @@ constexpr Entry kRegistry[] = {
     {"ARMA11", detail::make_arma11},
     {"RC", detail::make_random_constant},
     {"BI", detail::make_bias_instability},
+    {"PL", detail::make_power_law},
+    {"FL", detail::make_flicker},
+    {"MATERN", detail::make_matern},
 };
 
 bool iequal(std::string_view a, std::string_view b) {

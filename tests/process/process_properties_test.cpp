@@ -45,7 +45,20 @@ std::vector<Point> points() {
       {"ARMA11", {-0.6, 0.5, 2.0}},
       {"RC", {0.5}},
       {"BI", {0.1, 0.5}, 10.0},
+      {"PL", {-0.9, 1e-2}},  // strong long memory: γ(h) ~ h^{−0.1}
+      {"PL", {-0.4, 1.0}},
+      {"PL", {0.0, 0.5}},  // white noise
+      {"PL", {0.5, 2.0}},  // anti-persistent
+      {"FL", {0.3}},
+      {"MATERN", {1.0, 0.3, 1.0}},  // exponential: AR1 with φ = e^{−0.3}
+      {"MATERN", {0.5, 0.05, 2.5}},
+      {"MATERN", {2.0, 1.5, 0.7}},
   };
+}
+
+// PL, FL and MATERN have no finite state (their blocks throw, tested in StateSpace below).
+bool has_state_space(const std::string& code) {
+  return code != "PL" && code != "FL" && code != "MATERN";
 }
 
 TEST(Increments, HaarWvFromIncrementAutocovariance) {
@@ -133,23 +146,30 @@ TEST(Increments, NonStationaryProcesses) {
   EXPECT_FALSE(dr->stationary());
 }
 
-// Long-run sums of an autocovariance, for standard errors of sample moments.
-double sum_abs_acov(const std::function<double(long)>& g, long H) {
+// Long-run sums of an autocovariance with the finite-sample weights 1 − |h|/n over |h| < H, for
+// standard errors of sample moments: n·Var(mean) = Σ_{|h|<n} (1 − |h|/n) γ(h) exactly, and
+// n·Var(γ̂(k)) ≤ 2 Σ_{|h|<n} (1 − |h|/n) γ(h)² for a Gaussian series with known mean (Bartlett;
+// Cauchy–Schwarz on the γ(h + k)γ(h − k) term).
+double sum_abs_acov(const std::function<double(long)>& g, long H, double n) {
   double s = std::abs(g(0));
-  for (long h = 1; h <= H; ++h) s += 2.0 * std::abs(g(h));
+  for (long h = 1; h < H; ++h) s += 2.0 * (1.0 - h / n) * std::abs(g(h));
   return s;
 }
-double sum_sq_acov(const std::function<double(long)>& g, long H) {
+double sum_sq_acov(const std::function<double(long)>& g, long H, double n) {
   double s = g(0) * g(0);
-  for (long h = 1; h <= H; ++h) s += 2.0 * g(h) * g(h);
+  for (long h = 1; h < H; ++h) s += 2.0 * (1.0 - h / n) * g(h) * g(h);
   return s;
 }
 
 TEST(Simulation, IncrementMomentsMatchTheory) {
   // N = 2^18 samples per process. For the stationary Gaussian series ΔX (and X where
-  // stationary): SE(mean)² ≤ Σ_h |γ(h)|/N, SE(γ̂(k))² ≈ (2/N)Σ_h γ(h)² (Bartlett bound), sums
-  // over |h| ≤ 2000 (every γ here has decayed by then except RC, tested separately). Bounds are
-  // 5 SE: a false failure has probability < 1e-5 per check (≈ 100 checks).
+  // stationary): SE(mean)² ≤ Σ_h (1 − |h|/N)|γ(h)|/N, SE(γ̂(k))² ≤ (2/N)Σ_h (1 − |h|/N)γ(h)²
+  // (Bartlett bound), sums over |h| ≤ 2000 where γ has decayed by then (every process except RC,
+  // tested separately) and over every lag |h| < N for the long-memory PL and MATERN (PL at
+  // κ = −0.9 has γ(h) ~ h^{−0.1}: a truncated sum would understate the SE). Bounds are 5 SE: a
+  // false failure has probability < 1e-5 per check (≈ 150 checks) for a Gaussian estimator (the
+  // sample variance of PL at κ < −½ is not asymptotically normal, but its tails are still
+  // exponential).
   const std::size_t N = 1u << 18;
   for (const auto& pt : points()) {
     if (pt.code == "RC") continue;
@@ -168,8 +188,9 @@ TEST(Simulation, IncrementMomentsMatchTheory) {
       }
       c0 /= n;
       c1 /= n - 1;
-      const double se_mean = std::sqrt(sum_abs_acov(g, 2000) / n);
-      const double se_cov = std::sqrt(2.0 * sum_sq_acov(g, 2000) / n);
+      const long H = has_state_space(pt.code) ? 2001 : static_cast<long>(s.size());
+      const double se_mean = std::sqrt(sum_abs_acov(g, H, n) / n);
+      const double se_cov = std::sqrt(2.0 * sum_sq_acov(g, H, n) / n);
       EXPECT_NEAR(mean, mu, 5.0 * se_mean + 1e-12) << p->to_string() << " " << what << " mean";
       EXPECT_NEAR(c0, g(0), 5.0 * se_cov + 1e-12) << p->to_string() << " " << what << " var";
       EXPECT_NEAR(c1, g(1), 5.0 * se_cov + 1e-12) << p->to_string() << " " << what << " lag1";
@@ -277,6 +298,11 @@ TEST(StateSpace, StationaryP0AndAutocovarianceFromDiscreteBlock) {
   // For stationary processes P0 = ΦP0Φᵀ + Q, and γ(h) = HΦ^h P0 Hᵀ + R·[h = 0]. 1e-12 relative.
   for (const auto& pt : points()) {
     auto p = make(pt.code, pt.values, pt.rate);
+    if (!has_state_space(pt.code)) {
+      EXPECT_THROW(p->discrete_block(), InvalidArgument) << pt.code;
+      EXPECT_THROW(p->continuous_block(), InvalidArgument) << pt.code;
+      continue;
+    }
     const auto b = p->discrete_block();
     const auto n = b.Phi.rows();
     ASSERT_EQ(b.Phi.cols(), n);

@@ -136,7 +136,19 @@ std::vector<Point> all_points() {
       {"RC", {0.5}},
       {"BI", {1e-3, 0.01}, 100.0},
       {"BI", {2.0, 1.0}, 10.0},
+      {"PL", {-0.9, 1e-2}},
+      {"PL", {-0.3, 1.0}},
+      {"PL", {0.5, 2.0}},
+      {"FL", {0.3}},
+      {"MATERN", {1.0, 0.3, 1.0}},
+      {"MATERN", {0.5, 0.01, 2.5}},
+      {"MATERN", {2.0, 1.5, 0.7}},
   };
+}
+
+// PL, FL, MATERN: the WV is a lag sum over τ = 2m with m an integer (lag_sums.hpp).
+bool lag_sum_process(const std::string& code) {
+  return code == "PL" || code == "FL" || code == "MATERN";
 }
 
 const std::vector<double> kTausWide = {2,    4,     8,     16,     32,      64, 128, 256, 1024,
@@ -153,6 +165,10 @@ TEST(WaveletVariance, GradientMatchesCentralDifferences) {
       if ((pt.code == "AR1" || pt.code == "ARMA11") && pt.values[0] < 0 &&
           std::fmod(tau, 2.0) != 0) {
         continue;  // φ^{τ/2} is not real
+      }
+      if (lag_sum_process(pt.code) && std::fmod(tau, 2.0) != 0) {
+        EXPECT_THROW(p->wavelet_variance(tau), InvalidArgument);
+        continue;
       }
       std::vector<double> J(p->size());
       const double nu = p->wavelet_variance(tau, J);

@@ -21,11 +21,17 @@ namespace latent::process {
 
 // Where a parameter lives; fixes its unconstrained transform (MATHS §4.1).
 enum class Domain {
-  positive,     // (0, ∞): u = ln(v)
-  real,         // ℝ: u = v (drift keeps its sign, MATHS §9)
-  correlation,  // (−1, 1): u = atanh(v)
-  unit,         // (0, 1): u = logit(v); AR1/MA1 under --imu-constraints
+  positive,      // (0, ∞): u = ln(v)
+  real,          // ℝ: u = v (drift keeps its sign, MATHS §9)
+  correlation,   // (−1, 1): u = atanh(v)
+  unit,          // (0, 1): u = logit(v); AR1/MA1 under --imu-constraints
+  matern_shape,  // (1/2, 10): u = logit((v − 1/2)/9.5); the Matérn shape α
 };
+
+// Bounds of Domain::matern_shape: α > 1/2 for a finite variance; 10 caps the smoothness (beyond
+// it the sampled process is numerically indistinguishable from a Gaussian-kernel one).
+inline constexpr double kMaternShapeLow = 0.5;
+inline constexpr double kMaternShapeHigh = 10.0;
 
 // True if v is finite and inside d; domain_text(d) describes d for messages ("(-1, 1)").
 bool in_domain(double v, Domain d);
