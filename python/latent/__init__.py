@@ -20,8 +20,8 @@ from typing import Any, Dict, List, Optional
 import numpy as np
 
 from . import _latent
-from ._latent import (EstimationError, GnssFixes, ImuSamples, Model, RtklibImuLog,
-                      RtklibSolutions, RtklibTimeTag)
+from ._latent import (EstimationError, GnssFixes, GnssSeries, ImuSamples, Model, RtklibImuLog,
+                      RtklibSolutions, RtklibTimeTag, read_gnss, read_ngl_steps)
 
 __all__ = [
     "Alignment",
@@ -29,6 +29,7 @@ __all__ = [
     "EstimationError",
     "FitResult",
     "GnssFixes",
+    "GnssSeries",
     "ImuSamples",
     "KalmanResult",
     "LikelihoodFitResult",
@@ -49,6 +50,8 @@ __all__ = [
     "imu_from_rtklib",
     "imu_samples",
     "kalman_filter",
+    "read_gnss",
+    "read_ngl_steps",
     "read_rtklib_imu_csv",
     "read_series",
     "read_rtklib_pos",
@@ -62,7 +65,7 @@ __all__ = [
 __version__ = "0.1.0"
 
 Model.__module__ = __name__  # shown (and pickled) as latent.Model
-for _cls in (GnssFixes, ImuSamples, RtklibImuLog, RtklibSolutions, RtklibTimeTag):
+for _cls in (GnssFixes, GnssSeries, ImuSamples, RtklibImuLog, RtklibSolutions, RtklibTimeTag):
     _cls.__module__ = __name__
 del _cls
 
