@@ -33,6 +33,7 @@ int run_command_line(int argc, const char* const* argv) {
   register_kf_command(app);
   register_nav_command(app);
   register_report_command(app);
+  register_regress_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

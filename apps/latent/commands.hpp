@@ -13,6 +13,7 @@ void register_kf_command(CLI::App& app);
 void register_imu_command(CLI::App& app);
 void register_nav_command(CLI::App& app);
 void register_report_command(CLI::App& app);
+void register_regress_command(CLI::App& app);
 // Subcommands of `latent nav` (registered by register_nav_command).
 void register_nav_emulate_command(CLI::App& nav);
 void register_nav_run_command(CLI::App& nav);

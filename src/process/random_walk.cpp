@@ -40,6 +40,10 @@ class RandomWalk final : public Process {
     require_values("increment_autocovariance");
     return h == 0 ? values_[0] : 0.0;  // ΔX_t = e_t
   }
+  void semivariogram(std::span<double> out) const override {
+    require_values("semivariogram");
+    for (std::size_t h = 0; h < out.size(); ++h) out[h] = 0.5 * values_[0] * static_cast<double>(h);
+  }
 
   void simulate_add(Rng& rng, std::span<double> out) const override {
     require_values("simulate");

@@ -1,4 +1,5 @@
 // WN: X_t iid N(0, σ²) (MATHS §1).
+#include <algorithm>
 #include <cmath>
 
 #include "latent/core/error.hpp"
@@ -38,6 +39,11 @@ class WhiteNoise final : public Process {
   double autocovariance(std::int64_t h) const override {
     require_values("autocovariance");
     return h == 0 ? values_[0] : 0.0;
+  }
+  void semivariogram(std::span<double> out) const override {
+    require_values("semivariogram");
+    std::fill(out.begin(), out.end(), values_[0]);  // g(h) = σ² for h ≥ 1
+    if (!out.empty()) out[0] = 0.0;
   }
 
   void simulate_add(Rng& rng, std::span<double> out) const override {

@@ -304,15 +304,12 @@ NoiseFit fit_noise(const NoiseFitInput& in, const process::Model& noise_in, Timi
     out.model = noise_in;
     return out;
   }
-  // Second step: Ω = diag(1/V_jj(θ̃)), V the model's analytic WV covariance (of the noise itself:
-  // the projection and the gaps are neglected in V, not in the criterion's mean).
-  Eigen::MatrixXd V;
-  try {
-    V = gmwm::model_wv_covariance(best.model, J, static_cast<std::int64_t>(d.n_observed), 1, J);
-  } catch (const InvalidArgument&) {
-    const Eigen::VectorXd nu = ev.total(best.model);
-    V = (2.0 * nu.array().square() / out.wv.edf.head(J).array()).matrix().asDiagonal();
-  }
+  // Second step: Ω = diag(1/V_jj(θ̃)), V_jj = 2ν_j(θ̃)²/η_j (the χ² law of MATHS §2.3 at the first
+  // fit instead of at ν̂, whose noise biased the first step). The same diagonal V serves the
+  // sandwich below: the correlation between levels is neglected there (docs/regression.md).
+  const Eigen::VectorXd nu_first = ev.total(best.model);
+  const Eigen::MatrixXd V =
+      (2.0 * nu_first.array().square() / out.wv.edf.head(J).array()).matrix().asDiagonal();
   if ((V.diagonal().array() > 0).all() && V.allFinite()) {
     w = V.diagonal().cwiseInverse();
     Solved s = optimise(best.model, ev, nu_hat, w, in.max_iterations);

@@ -147,6 +147,41 @@ class CliContract : public ::testing::Test {
     npy += static_cast<char>(dict.size() & 0xff);
     npy += static_cast<char>(dict.size() >> 8);
     write_text(d / "neg.npy", npy + dict + std::string(40, '\0'));
+    // GNSS coordinate series (issue 14): a Hector .mom of 400 days with an offset, one with a
+    // repeated epoch, one with a word for a value, a five-day one, one with a 40-day gap, and an
+    // NGL .tenv3 (three components).
+    {
+      std::string csv = "mjd,dE_m\n", mom = "# sampling period 1.0\n# offset 55100.0\n", dup = mom,
+                  bad = mom, gap = mom,
+                  tenv3 =
+                      "site YYMMMDD yyyy.yyyy __MJD week d reflon _e0(m) "
+                      "__east(m) ____n0(m) _north(m) u0(m) ____up(m) _ant(m) "
+                      "sig_e(m) sig_n(m) sig_u(m) __corr_en __corr_eu __corr_nu "
+                      "_latitude(deg) _longitude(deg) __height(m)\n";
+      for (int k = 0; k < 400; ++k) {
+        const double v = 1e-3 * std::sin(0.37 * k) + 1e-5 * k;
+        const std::string line = std::to_string(55000.5 + k) + " " + std::to_string(v) + "\n";
+        mom += line;
+        csv += std::to_string(55000.5 + k) + "," + std::to_string(v) + "\n";
+        dup += line;
+        if (k == 7) dup += line;
+        bad += k == 2 ? "55002.5 abc\n" : line;
+        if (k < 150 || k >= 190) gap += line;
+        if (k < 60)
+          tenv3 += "SITE 10JAN" + std::string(k < 9 ? "0" : "") + std::to_string(1 + k % 28) +
+                   " 2010.0 " + std::to_string(55197 + k) + " 1565 5 -98.5 1234 " +
+                   std::to_string(0.5 + v) +
+                   " 4321 0.25 100 0.75 0.0 0.001 0.001 0.004 0.01 "
+                   "0.02 0.03 30.5 -98.5 100.75\n";
+      }
+      write_text(d / "g.mom", mom);
+      write_text(d / "g.csv", csv);
+      write_text(d / "g_dup.mom", dup);
+      write_text(d / "g_bad.mom", bad);
+      write_text(d / "g_gap.mom", gap);
+      write_text(d / "g_short.mom", "55000.5 0.1\n55001.5 0.2\n55002.5 0.1\n55003.5 0.3\n");
+      write_text(d / "g.tenv3", tenv3);
+    }
     std::string many = "WN(1)";
     for (int i = 0; i < 9999; ++i) many += "+GM(beta=1,sigma2_gm=1)";
     write_text(d / "many.txt", many + "\n");
@@ -412,6 +447,33 @@ TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
       {"12", "imu {nosuch.csv} --rate 100 -o {newdir}", 2, "No such file"},
       {"12", "imu {w.csv} --rate nan", 1, "expected a finite number > 0 [Hz]"},
       {"12", "allan {w.csv} --rate 1 --slopes 'WN:3-1'", 1, "first scale 3 > last scale 1"},
+      // 14. latent regress: GNSS series, steps, noise models, methods.
+      {"14", "regress {g.mom} --model WN+PL --steps 60000 -o {new.json}", 2, "outside the span"},
+      {"14", "regress {g.mom} --model WN+DR -o {new.json}", 2, "drift (DR)"},
+      {"14", "regress {g.mom} --model 'WN+' -o {new.json}", 2, "expected"},
+      {"14", "regress {g.mom} --model WN+WN -o {new.json}", 2, "not identifiable"},
+      {"14", "regress {g_short.mom} --model WN -o {new.json}", 2, "too short"},
+      {"14", "regress {g_dup.mom} --model WN -o {new.json}", 2, "repeats line"},
+      {"14", "regress {g_bad.mom} --model WN -o {new.json}", 2, "abc"},
+      {"14", "regress {g.tenv3} --model WN -o {new.json}", 2, "north, east or up"},
+      {"14", "regress {g.tenv3} --model WN --component sideways -o {new.json}", 2, "sideways"},
+      {"14", "regress {g.mom} --model WN --component up -o {new.json}", 2, "component"},
+      {"14", "regress {g.mom} --model WN --method mle2 -o {new.json}", 2,
+       "expected gmwmx, gmwmx2 or ols"},
+      {"14", "regress {g.mom} --model WN --seasonal 3 -o {new.json}", 1, "3"},
+      {"14", "regress {g.mom} --model WN --postseismic exp:-3 -o {new.json}", 2,
+       "positive number of days"},
+      {"14", "regress {g.mom} --model WN --postseismic exp:10 -o {new.json}", 2,
+       "give the NGL steps file"},
+      {"14", "regress {g.mom} --model WN --per month -o {new.json}", 1, "--per"},
+      {"14", "regress {g.csv} --model WN -o {g.csv}", 2, "is the input file"},
+      {"14", "regress {g.mom} --model WN -o {g.mom}", 1, "ending in .json or .csv"},
+      {"14", "regress {g_gap.mom} --model WN --steps 55155,55170 -o {new.json}", 2,
+       "cannot be told apart"},
+      {"14", "regress {g.mom} --model WN --steps 2010-13-01 -o {new.json}", 2, "2010-13-01"},
+      {"14", "regress {g.mom} --model WN --steps-file {nosuch.txt} -o {new.json}", 2,
+       "No such file"},
+      {"14", "regress {nosuch.mom} --model WN -o {new.json}", 2, "No such file"},
       {"12", "allan {w.csv} --rate 1 --slopes 'XX:1-3'", 1, "unknown term 'XX'"},
       {"12", "allan {w.csv} --rate 1 --slopes 'WN:1-40' -o {new.json}", 2,
        "the Allan deviation has scales 1..13 only"},
