@@ -12,7 +12,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool is_correlated(const process::Process& p) {
   for (const auto& info : p.parameter_info()) {
-    if (info.name == "phi" || info.name == "beta") return true;
+    if (info.name == "phi" || info.name == "beta" || info.name == "lambda") return true;
   }
   return false;
 }
@@ -36,7 +36,8 @@ double clamp_corr(double phi, process::Domain d) {
   return std::clamp(phi, -1.0 + 1e-6, 1.0 - 1e-6);
 }
 
-// Sets a correlated component to the bump with stationary variance s2 and parameter φ.
+// Sets a correlated component to the bump with stationary variance s2 and parameter φ (MATERN:
+// α = 1, the exponential covariance σ² e^{−λ|h|} of an AR1 with φ = e^{−λ}).
 void set_correlated(process::Process& p, double phi, double s2, double base) {
   const auto info = p.parameter_info();
   Eigen::VectorXd v(static_cast<Eigen::Index>(info.size()));
@@ -57,6 +58,12 @@ void set_correlated(process::Process& p, double phi, double s2, double base) {
     } else if (n == "sigma2" && has_phi) {
       const double ph = clamp_corr(phi, dom);
       v(ii) = s2 * (1.0 - ph * ph);  // innovation variance of a stationary AR1
+    } else if (n == "lambda") {
+      v(ii) = -std::log(std::clamp(phi, 1e-6, 1.0 - 1e-12));
+    } else if (n == "alpha") {
+      v(ii) = 1.0;
+    } else if (n == "sigma2") {
+      v(ii) = s2;  // MATERN: σ² is the stationary variance
     } else if (dom == process::Domain::positive) {
       v(ii) = base;
     } else if (dom == process::Domain::real) {
@@ -77,6 +84,42 @@ void set_generic(process::Process& p, double base) {
                                       : dom == process::Domain::real   ? 0.0
                                                                        : 0.3;
   }
+  p.set_values(v);
+}
+
+// Least-squares slope of log ν̂ against log τ over the upper half of the scales (at least two).
+double upper_log_slope(std::span<const double> taus, const Eigen::VectorXd& nu) {
+  const auto J = static_cast<Eigen::Index>(taus.size());
+  const Eigen::Index j0 = std::max<Eigen::Index>(0, std::min(J / 2, J - 2));
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+  for (Eigen::Index j = j0; j < J; ++j) {
+    if (!(nu(j) > 0)) continue;
+    const double x = std::log(taus[j]), y = std::log(nu(j));
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    n += 1;
+  }
+  const double den = n * sxx - sx * sx;
+  return n >= 2 && den > 0 ? (n * sxy - sx * sy) / den : -1.0;
+}
+
+// PL / FL: the power law that carries the fraction `frac` of ν̂ at the largest scale, with κ from
+// the upper log–log slope (ν_PL ∝ τ^{−1−κ} for τ ≫ 1; FL: κ = −1, a flat WV).
+void set_power_law(process::Process& p, std::span<const double> taus, const Eigen::VectorXd& nu,
+                   double frac) {
+  const auto J = static_cast<Eigen::Index>(taus.size());
+  const double tau_top = taus[J - 1];
+  Eigen::VectorXd v(static_cast<Eigen::Index>(p.size()));
+  if (p.code() == "PL") {
+    v << std::clamp(-1.0 - upper_log_slope(taus, nu), -0.9, 0.9), 1.0;
+  } else {
+    v << 1.0;
+  }
+  p.set_values(v);
+  const double unit = p.wavelet_variance(tau_top);
+  v(v.size() - 1) = std::max(frac * nu(J - 1) / unit, 1e-300);
   p.set_values(v);
 }
 
@@ -161,6 +204,8 @@ std::vector<process::Model> starting_candidates(const process::Model& canonical,
         } else if (code == "DR") {
           v(0) = drift_sign * std::sqrt(frac) * ub_dr;
           p.set_values(v);
+        } else if (code == "PL" || code == "FL") {
+          set_power_law(p, taus, nu_hat, frac);
         } else if (is_correlated(p)) {
           const auto ci = static_cast<std::size_t>(corr_index++);
           double phi, s2;

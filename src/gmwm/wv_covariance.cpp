@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
+
+#include <boost/math/special_functions/beta.hpp>
 
 #include "latent/core/error.hpp"
 
@@ -26,6 +29,32 @@ double param(const process::Process& p, const char* name) {
 double diff2(double f) {
   const double s = std::sin(kPi * f);
   return 4 * s * s;
+}
+
+// Spectral density S_X(f) of the sampled Matérn process (cycles/sample, |f| ≤ ½), aliased from
+// the continuous one: with C(t) the Matérn covariance, S_c(ω) = A λ^{2α−1}/(λ² + ω²)^α,
+// A = 2√π σ² Γ(α)/Γ(α − ½) (so that (1/2π)∫S_c = σ²), and S_X(f) = Σ_k S_c(2π(f + k)). The
+// terms decay like |k|^{−2α} (slowly as α → ½): |k| ≤ K are summed and each tail Σ_{k>K} F(k + c)
+// is its Euler–Maclaurin midpoint form ∫_{K+½+c}^∞ F + F'(K + ½ + c)/24 (error O(F'''), ~K^{−4}
+// relative), where, with 2πy = λ tan θ,
+//   ∫_a^∞ λ^{2α−1}(λ² + 4π²y²)^{−α} dy = B(α − ½, ½) I_t(α − ½, ½)/(4π),  t = λ²/(λ² + 4π²a²).
+double matern_spectrum(double s2, double la, double al, double f) {
+  constexpr int K = 64;
+  const double A = 2 * std::sqrt(kPi) * s2 * std::exp(std::lgamma(al) - std::lgamma(al - 0.5));
+  auto F = [&](double y) {  // λ^{2α−1}(λ² + 4π²y²)^{−α}
+    const double u = 2 * kPi * y / la;
+    return std::pow(1 + u * u, -al) / la;
+  };
+  auto tail = [&](double a) {
+    const double t = la * la / (la * la + 4 * kPi * kPi * a * a);
+    const double integral = boost::math::beta(al - 0.5, 0.5, t) / (4 * kPi);
+    const double dF = F(a) * -8 * kPi * kPi * al * a / (la * la + 4 * kPi * kPi * a * a);
+    return integral + dF / 24;
+  };
+  double s = 0;
+  for (int k = -K; k <= K; ++k) s += F(f + k);
+  s += tail(K + 0.5 + f) + tail(K + 0.5 - f);
+  return A * s;
 }
 
 double component_spectrum(const process::Process& p, double f) {
@@ -74,6 +103,12 @@ double component_spectrum(const process::Process& p, double f) {
     const double phi = param(p, "phi"), th = param(p, "theta");
     return diff2(f) * param(p, "sigma2") * (1 + 2 * th * std::cos(w) + th * th) /
            (1 - 2 * phi * std::cos(w) + phi * phi);
+  }
+  // PL: ΔX = (1 − B)^{1+κ/2} e; FL: ΔX = (1 − B)^{1/2} e (PL at κ = −1).
+  if (code == "PL") return param(p, "sigma2") * std::pow(diff2(f), 1 + 0.5 * param(p, "kappa"));
+  if (code == "FL") return param(p, "sigma2") * std::sqrt(diff2(f));
+  if (code == "MATERN") {
+    return diff2(f) * matern_spectrum(param(p, "sigma2"), param(p, "lambda"), param(p, "alpha"), f);
   }
   // Generic: S_D(f) = γ_D(0) + 2 Σ γ_D(h) cos(2πfh), truncated where γ_D is negligible.
   const double g0 = p.increment_autocovariance(0);
@@ -139,6 +174,21 @@ double drift_noise_term(const process::Model& model, std::int64_t n, double P, d
     } else if (code == "ARMA11") {
       const double phi = param(p, "phi"), th = param(p, "theta");
       s += param(p, "sigma2") * (1 + th) * (1 + th) / ((1 - phi) * (1 - phi)) * P;
+    } else if (code == "PL" || code == "MATERN") {
+      // As for a GM: the local sum is at most S_X(0)·P and γ₀ G_j G_k, the far term γ(L) G_j G_k.
+      // PL with κ < 0 has S_X(0) = ∞ (long memory): γ₀ G_j G_k − γ(L) G_j G_k, the variance of
+      // X_end − X_start; κ > 0 has S_X(0) = 0.
+      double S0;
+      if (code == "PL") {
+        const double k = param(p, "kappa");
+        S0 = k < 0 ? std::numeric_limits<double>::infinity() : k == 0 ? param(p, "sigma2") : 0.0;
+      } else {
+        S0 = matern_spectrum(param(p, "sigma2"), param(p, "lambda"), param(p, "alpha"), 0.0);
+      }
+      const double g0 = p.autocovariance(0);
+      const double gL = p.autocovariance(static_cast<std::int64_t>(std::llround(L)));
+      const double v = std::min(S0 * P, g0 * GjGk) - gL * GjGk;
+      s += std::isfinite(v) && v > 0 ? v : 0.0;
     }
   }
   return s;

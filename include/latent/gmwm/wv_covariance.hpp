@@ -22,8 +22,9 @@
 namespace latent::gmwm {
 
 // Spectral density of the increments ΔX of the model at frequency f (cycles/sample, 0 < f ≤ ½),
-// summed over components (closed forms for WN, QN, RW, AR1, GM, MA1, ARMA11; other processes by
-// a truncated sum of their increment autocovariance).
+// summed over components (closed forms for WN, QN, RW, AR1, GM, MA1, ARMA11, PL, FL; MATERN by
+// aliasing its continuous spectrum; other processes by a truncated sum of their increment
+// autocovariance).
 double increment_spectrum(const process::Model& model, double f);
 
 // J × J covariance of ν̂ for levels 1..levels and series length n, for a Gaussian process.
