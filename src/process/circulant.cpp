@@ -28,7 +28,7 @@ std::size_t next_pow2(std::size_t n) {
 }  // namespace
 
 void simulate_circulant_add(Rng& rng, std::span<double> out, const AutocovarianceSequence& gamma,
-                            std::string_view code) {
+                            std::string_view code, std::size_t min_size) {
   const std::size_t n = out.size();
   if (n == 0) return;
   if (n == 1) {
@@ -37,7 +37,7 @@ void simulate_circulant_add(Rng& rng, std::span<double> out, const Autocovarianc
     out[0] += std::sqrt(g0) * rng.normal();
     return;
   }
-  const std::size_t M0 = next_pow2(2 * n);
+  const std::size_t M0 = next_pow2(std::max(2 * n, min_size));
   Eigen::FFT<double> fft;
   std::vector<double> c, lam(0);
   std::vector<std::complex<double>> spec;

@@ -28,17 +28,62 @@ double unit_matern(double x, double nu) {
          boost::math::cyl_bessel_k(nu, x);
 }
 
-// Unit-variance Haar WV (lag_sums.hpp, stationary form). γ is positive and decreasing in h, so
-// the sum stops once γ(h) ≤ 1e-17·λ: the rest, ≤ 2m Σ_{h' > h} γ(h') ≲ 2m γ(h)/λ, is below
-// 1e-16 of the leading γ(0)/τ·τ² = 2m term.
-double unit_wv(double lambda, double alpha, long m) {
-  const double nu = alpha - 0.5, tau = 2.0 * static_cast<double>(m);
-  double s = 0.0;
-  for (long h = 1; h < 2 * m; ++h) {
-    const double g = unit_matern(lambda * static_cast<double>(h), nu);
-    s += g * detail::haar_lag_weight(m, h);
-    if (g <= 1e-17 * std::min(lambda, 1.0)) break;
+// γ(h)/σ² for h = 1, 2, … and, optionally, its λ-derivative from d/dx[x^ν K_ν(x)] =
+// −x^ν K_{ν−1}(x) (K_{−μ} = K_μ), up to the lag where γ is negligible. γ is positive and
+// decreasing in h, so the sequence stops once γ(h) ≤ 1e-17·λ: the rest of a Haar sum, ≤ 2m
+// Σ_{h' > h} γ(h') ≲ 2m γ(h)/λ, is below 1e-16 of its leading γ(0)/τ·τ² = 2m term.
+struct LagSequence {
+  double lambda = 0.0, nu = 0.0;
+  bool with_derivative = false;
+  bool complete = false;      // reached the cutoff: no further lag contributes
+  std::vector<double> g, dg;  // index h − 1
+};
+
+// Cached per thread (a few (λ, ν) pairs, most recent last): a model's WV at J scales, and the
+// α differences, reuse one sequence instead of recomputing min(τ_j, H) Bessel functions per
+// scale. The numbers are those of a fresh computation (each term is computed the same way), so
+// results do not depend on the cache or the thread.
+const LagSequence& lag_sequence(double lambda, double nu, bool derivative, long hmax) {
+  constexpr std::size_t kEntries = 8;
+  thread_local std::vector<LagSequence> cache;
+  auto it = std::find_if(cache.begin(), cache.end(), [&](const LagSequence& q) {
+    return q.lambda == lambda && q.nu == nu && (q.with_derivative || !derivative);
+  });
+  if (it == cache.end()) {
+    if (cache.size() == kEntries) cache.erase(cache.begin());
+    cache.push_back({lambda, nu, derivative, false, {}, {}});
+  } else {
+    std::rotate(it, it + 1, cache.end());
   }
+  LagSequence& q = cache.back();
+  const double c = std::exp((1.0 - nu) * std::log(2.0) - std::lgamma(nu));
+  while (!q.complete && static_cast<long>(q.g.size()) < hmax) {
+    const double h = static_cast<double>(q.g.size() + 1), x = lambda * h;
+    const double g = unit_matern(x, nu);
+    q.g.push_back(g);
+    if (q.with_derivative) {
+      q.dg.push_back(x <= 700.0 ? -c * std::exp(nu * std::log(x)) *
+                                      boost::math::cyl_bessel_k(std::abs(nu - 1.0), x) * h
+                                : 0.0);
+    }
+    if (g <= 1e-17 * std::min(lambda, 1.0)) q.complete = true;
+  }
+  return q;
+}
+
+// Unit-variance Haar WV (lag_sums.hpp, stationary form) and, if dw_dlambda is non-null, its
+// λ-derivative.
+double unit_wv(double lambda, double alpha, long m, double* dw_dlambda = nullptr) {
+  const double tau = 2.0 * static_cast<double>(m);
+  const LagSequence& q = lag_sequence(lambda, alpha - 0.5, dw_dlambda != nullptr, 2 * m - 1);
+  const long H = std::min(2 * m - 1, static_cast<long>(q.g.size()));
+  double s = 0.0, ds = 0.0;
+  for (long h = 1; h <= H; ++h) {
+    const double r = detail::haar_lag_weight(m, h);
+    s += q.g[static_cast<std::size_t>(h - 1)] * r;
+    if (dw_dlambda) ds += q.dg[static_cast<std::size_t>(h - 1)] * r;
+  }
+  if (dw_dlambda) *dw_dlambda = 2.0 * ds / (tau * tau);
   return 1.0 / tau + 2.0 * s / (tau * tau);
 }
 
@@ -60,22 +105,20 @@ class Matern final : public Process {
     require_jacobian(J);
     const long m = detail::half_scale(code(), tau);
     const double s2 = values_[0], la = values_[1], al = values_[2];
-    const double w = unit_wv(la, al, m);
+    double dw_dla = 0.0;
+    const double w = unit_wv(la, al, m, J.empty() ? nullptr : &dw_dla);
     if (!J.empty()) {
       J[0] = w;
-      // λ and α by finite differences (K_ν's order derivative has no convenient closed form):
+      J[1] = s2 * dw_dla;
+      // α by finite differences (K_ν's order derivative has no convenient closed form):
       // Richardson-extrapolated central differences D = (4D(h/2) − D(h))/3, truncation O(h⁴),
-      // with h = 1e-3·λ and h = 1e-3·min(1, α − ½, 10 − α). The step is not smaller because at
-      // small λ the WV at small τ is a difference 1 − γ(1)/σ² ≈ λ²/(4(α − 3/2)) that has lost up
-      // to ~5 digits: rounding/h ≈ 1e-11/1e-3 keeps the derivative to ~1e-8 relative.
-      auto richardson = [&](auto&& f, double h) {
-        const double d1 = (f(h) - f(-h)) / (2.0 * h);
-        const double d2 = (f(0.5 * h) - f(-0.5 * h)) / h;
-        return (4.0 * d2 - d1) / 3.0;
-      };
-      J[1] = s2 * richardson([&](double d) { return unit_wv(la + d, al, m); }, 1e-3 * la);
+      // h = 1e-3·min(1, α − ½, 10 − α). The step is not smaller because at small λ the WV at
+      // small τ is a difference 1 − γ(1)/σ² ≈ λ²/(4(α − 3/2)) that has lost up to ~5 digits:
+      // rounding/h ≈ 1e-11/1e-3 keeps the derivative to ~1e-8 relative.
+      auto at = [&](double d) { return unit_wv(la, al + d, m); };
       const double ha = 1e-3 * std::min({1.0, al - kMaternShapeLow, kMaternShapeHigh - al});
-      J[2] = s2 * richardson([&](double d) { return unit_wv(la, al + d, m); }, ha);
+      const double d1 = (at(ha) - at(-ha)) / (2.0 * ha), d2 = (at(0.5 * ha) - at(-0.5 * ha)) / ha;
+      J[2] = s2 * (4.0 * d2 - d1) / 3.0;
     }
     return s2 * w;
   }
@@ -95,7 +138,15 @@ class Matern final : public Process {
           for (std::size_t h = 0; h < c.size(); ++h)
             c[h] = autocovariance(static_cast<std::int64_t>(h));
         },
-        code());
+        code(), min_embedding());
+  }
+
+  // An embedding whose half-size reaches λh = 50 + 3(α − ½) (γ < 1e-20 there for every α < 10):
+  // the smooth Matérn's circulant is then non-negative definite to rounding whatever n. Capped
+  // at 2^24.
+  std::size_t min_embedding() const {
+    const double half = (50.0 + 3.0 * (values_[2] - 0.5)) / values_[1];
+    return half < static_cast<double>(1u << 23) ? 2 * static_cast<std::size_t>(std::ceil(half)) : 0;
   }
 
   ContinuousBlock continuous_block() const override {

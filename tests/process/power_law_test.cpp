@@ -11,6 +11,7 @@
 #include "latent/core/error.hpp"
 #include "latent/core/random.hpp"
 #include "latent/process/model.hpp"
+#include "process/circulant.hpp"
 #include "process_test_util.hpp"
 
 namespace latent::process {
@@ -286,6 +287,49 @@ TEST(Simulation, LongMemoryMomentsFromReplicates) {
   }
 }
 
+TEST(Simulation, SmoothLongRangeMaternEmbeds) {
+  // α = 9.9 with a range of 50 samples against n = 64: a circulant of size 128 is far from
+  // non-negative definite (most negative eigenvalue −0.30 against ~1e-14 for rounding); the
+  // embedding is sized until γ(M/2) is negligible. R = 200 replicates: E x_0² = σ² and
+  // E x_0 x_63 = γ(63), each within 5 SE of the replicate mean (SE from the replicates).
+  auto p = make("MATERN", {1.0, 0.02, 9.9});
+  const int R = 200;
+  ReplicateStats st(2);
+  for (int r = 0; r < R; ++r) {
+    std::vector<double> x(64, 0.0);
+    Rng rng(4242, static_cast<std::uint64_t>(r));
+    p->simulate_add(rng, x);
+    st.add(0, x[0] * x[0]);
+    st.add(1, x[0] * x[63]);
+  }
+  EXPECT_NEAR(st.mean(0, R), 1.0, 5 * st.se(0, R));
+  EXPECT_NEAR(st.mean(1, R), p->autocovariance(63), 5 * st.se(1, R));
+}
+
+TEST(Simulation, CirculantRefusesANonDefiniteSequence) {
+  // γ = (1, 0.9, −0.9, 0, …) is no autocovariance (the 3×3 Toeplitz matrix is indefinite): no
+  // embedding size helps, and the error names the process and the eigenvalue.
+  std::vector<double> x(16, 0.0);
+  Rng rng(1);
+  try {
+    detail::simulate_circulant_add(
+        rng, x,
+        [](std::span<double> c) {
+          std::fill(c.begin(), c.end(), 0.0);
+          c[0] = 1.0;
+          c[1] = 0.9;
+          c[2] = -0.9;
+        },
+        "TEST");
+    ADD_FAILURE() << "no throw";
+  } catch (const InvalidArgument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("TEST"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("non-negative definite"), std::string::npos) << msg;
+  }
+  for (double v : x) EXPECT_EQ(v, 0.0);  // nothing added
+}
+
 TEST(Simulation, SeededAndReproducible) {
   for (const char* text : {"PL(-0.8,1e-6)", "FL(1e-3)", "MATERN(1,0.1,1.5)"}) {
     auto m = Model::parse(text);
@@ -344,12 +388,40 @@ TEST(Gradient, KappaAndSigma2MatchCentralDifferences) {
       EXPECT_LT(rel_err(J[1], nu / s2), 1e-14);
     }
   }
-  // FL: linear in σ²; MATERN: σ² linear (λ, α are central differences inside, checked in
-  // WaveletVariance.GradientMatchesCentralDifferences).
+  // FL: linear in σ².
   auto fl = make("FL", {0.25});
   std::vector<double> J(1);
   const double nu = fl->wavelet_variance(64.0, J);
   EXPECT_LT(rel_err(J[0], nu / 0.25), 1e-14);
+}
+
+TEST(Gradient, MaternLambdaAnalyticAndAlphaMatchDifferences) {
+  // ∂ν/∂λ is analytic (d/dx[x^ν K_ν] = −x^ν K_{ν−1}), ∂ν/∂α a Richardson difference inside.
+  // Reference: Richardson central differences in double with h = 1e-3 of the parameter
+  // (truncation O(h⁴) ≈ 1e-12; rounding ≈ 1e-13·ν/h ≤ 1e-9·ν at these λ where nothing cancels
+  // much). Tolerance 1e-7·(|∂ν| + |ν|/p), p the parameter. σ² is linear.
+  for (const auto& v : std::vector<std::vector<double>>{
+           {1.0, 0.3, 1.0}, {0.5, 0.05, 2.5}, {2.0, 1.5, 0.7}, {1.0, 0.2, 2.0}, {1.0, 0.1, 6.0}}) {
+    auto p = make("MATERN", v);
+    for (double tau : {2.0, 8.0, 64.0, 1024.0}) {
+      std::vector<double> J(3);
+      const double nu = p->wavelet_variance(tau, J);
+      EXPECT_LT(rel_err(J[0], nu / v[0]), 1e-14);
+      for (int i : {1, 2}) {
+        auto at = [&](double d) {
+          auto w = v;
+          w[static_cast<std::size_t>(i)] += d;
+          return make("MATERN", w)->wavelet_variance(tau);
+        };
+        const double h = 1e-3 * v[static_cast<std::size_t>(i)];
+        const double d1 = (at(h) - at(-h)) / (2 * h), d2 = (at(h / 2) - at(-h / 2)) / h;
+        const double fd = (4 * d2 - d1) / 3;
+        EXPECT_NEAR(J[static_cast<std::size_t>(i)], fd,
+                    1e-7 * (std::abs(fd) + nu / v[static_cast<std::size_t>(i)]))
+            << p->to_string() << " tau=" << tau << " param " << i;
+      }
+    }
+  }
 }
 
 TEST(Engineering, PowerLawFlickerMatern) {

@@ -165,8 +165,9 @@ TEST(Simulation, IncrementMomentsMatchTheory) {
   // N = 2^18 samples per process. For the stationary Gaussian series ΔX (and X where
   // stationary): SE(mean)² ≤ Σ_h (1 − |h|/N)|γ(h)|/N, SE(γ̂(k))² ≤ (2/N)Σ_h (1 − |h|/N)γ(h)²
   // (Bartlett bound), sums over |h| ≤ 2000 where γ has decayed by then (every process except RC,
-  // tested separately) and over every lag |h| < N for the long-memory PL and MATERN (PL at
-  // κ = −0.9 has γ(h) ~ h^{−0.1}: a truncated sum would understate the SE). Bounds are 5 SE: a
+  // tested separately, and PL; MATERN's points have λ ≥ 0.05, γ(2000) < e^{−90}) and over every
+  // lag |h| < N for the long-memory PL (at κ = −0.9, γ(h) ~ h^{−0.1}: a truncated sum would
+  // understate the SE). Bounds are 5 SE: a
   // false failure has probability < 1e-5 per check (≈ 150 checks) for a Gaussian estimator (the
   // sample variance of PL at κ < −½ is not asymptotically normal, but its tails are still
   // exponential).
@@ -188,7 +189,7 @@ TEST(Simulation, IncrementMomentsMatchTheory) {
       }
       c0 /= n;
       c1 /= n - 1;
-      const long H = has_state_space(pt.code) ? 2001 : static_cast<long>(s.size());
+      const long H = pt.code == "PL" ? static_cast<long>(s.size()) : 2001;
       const double se_mean = std::sqrt(sum_abs_acov(g, H, n) / n);
       const double se_cov = std::sqrt(2.0 * sum_sq_acov(g, H, n) / n);
       EXPECT_NEAR(mean, mu, 5.0 * se_mean + 1e-12) << p->to_string() << " " << what << " mean";
@@ -197,13 +198,22 @@ TEST(Simulation, IncrementMomentsMatchTheory) {
     };
     std::vector<double> dx(N - 1);
     for (std::size_t i = 1; i < N; ++i) dx[i - 1] = x[i] - x[i - 1];
-    check(
-        dx, p->increment_mean(), [&](long h) { return p->increment_autocovariance(h); },
-        "increments");
-    if (p->stationary()) {
-      check(
-          x, 0.0, [&](long h) { return p->autocovariance(h); }, "levels");
+    std::function<double(long)> acov = [&](long h) { return p->autocovariance(h); };
+    std::function<double(long)> dacov = [&](long h) { return p->increment_autocovariance(h); };
+    std::vector<double> g_pl, d_pl;
+    if (pt.code == "PL") {  // every lag < N: from the O(N) semivariogram, γ(h) = γ(0) − g(h)
+      g_pl.resize(N + 1);
+      p->semivariogram(g_pl);
+      const double g0 = p->autocovariance(0);
+      for (double& v : g_pl) v = g0 - v;
+      d_pl.resize(N);
+      for (std::size_t h = 0; h < N; ++h)
+        d_pl[h] = 2.0 * g_pl[h] - g_pl[h == 0 ? 1 : h - 1] - g_pl[h + 1];
+      acov = [&](long h) { return g_pl[static_cast<std::size_t>(h)]; };
+      dacov = [&](long h) { return d_pl[static_cast<std::size_t>(h)]; };
     }
+    check(dx, p->increment_mean(), dacov, "increments");
+    if (p->stationary()) check(x, 0.0, acov, "levels");
   }
 }
 
