@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -72,50 +73,26 @@ void prepare(Station& st, const RegressArgs& a) {
   st.series = io::read_gnss(st.path, ro);
   const auto& s = st.series;
   if (s.mjd.empty()) throw InvalidArgument(st.path + ": no epochs");
-  regression::TrajectoryModel tm;
-  tm.seasonal = a.seasonal;
-  const double t0 = s.mjd.front(), t1 = s.mjd.back();
-  auto inside = [&](double e) { return e > t0 && e <= t1; };
-  auto add_step = [&](double e) {
-    for (double x : tm.steps_mjd)
-      if (std::abs(x - e) < 1e-6) return;
-    tm.steps_mjd.push_back(e);
-  };
-  // Steps the user names must be inside the span (exit 2); those of a header or a steps file that
-  // fall outside are dropped with a note, as a network's files list every station's history.
+  std::vector<double> user_steps;
   if (!a.steps.empty())
-    for (const auto& text : split_list(a.steps)) add_step(io::parse_epoch_mjd(text));
-  if (!a.no_header_offsets) {
-    for (double e : s.offsets_mjd) {
-      if (inside(e)) {
-        add_step(e);
-      } else {
-        st.dropped.push_back(fmt::format("header offset MJD {}", e));
-      }
-    }
-  }
+    for (const auto& text : split_list(a.steps)) user_steps.push_back(io::parse_epoch_mjd(text));
+  std::vector<regression::StepSource> file_steps;
+  std::optional<regression::PostSeismic> relax;
   if (!a.steps_file.empty()) {
-    double tau = 0.0;
-    const bool ps = !a.postseismic.empty();
-    const auto kind =
-        ps ? relaxation_kind(a.postseismic, tau) : regression::Relaxation::exponential;
-    for (const auto& step : io::read_ngl_steps(a.steps_file, s.station)) {
-      if (!inside(step.mjd)) {
-        st.dropped.push_back(
-            fmt::format("{} step MJD {}", step.earthquake ? "earthquake" : "equipment", step.mjd));
-        continue;
-      }
-      add_step(step.mjd);
-      if (ps && step.earthquake) {
-        bool seen = false;
-        for (const auto& p : tm.postseismic) seen |= std::abs(p.mjd - step.mjd) < 1e-6;
-        if (!seen) tm.postseismic.push_back({step.mjd, tau, kind});
-      }
+    for (const auto& step : io::read_ngl_steps(a.steps_file, s.station))
+      file_steps.push_back({step.mjd, step.earthquake});
+    if (!a.postseismic.empty()) {
+      relax.emplace();
+      relax->kind = relaxation_kind(a.postseismic, relax->tau_days);
     }
   } else if (!a.postseismic.empty()) {
     throw InvalidArgument(
         "--postseismic applies to the earthquakes of --steps-file; give the NGL steps file");
   }
+  const auto tm =
+      regression::assemble_trajectory(s.mjd.front(), s.mjd.back(), a.seasonal, user_steps,
+                                      a.no_header_offsets ? std::vector<double>{} : s.offsets_mjd,
+                                      file_steps, relax ? &*relax : nullptr, &st.dropped);
   st.design = regression::build_design(s.mjd, s.value, tm, s.sampling_period_days, s.unit);
 }
 

@@ -51,6 +51,8 @@ __all__ = [
     "imu_samples",
     "kalman_filter",
     "read_gnss",
+    "regress",
+    "RegressionResult",
     "read_ngl_steps",
     "read_rtklib_imu_csv",
     "read_series",
@@ -880,6 +882,153 @@ def read_series(path: Any, *, format: str = "auto", columns: Any = None,
         "rate": rates[0] if len(rates) == 1 else rates,
         "rate_from_time_column": bool(r["rate_from_time_column"]),
         "warnings": list(r["warnings"]), "data": {c["name"]: c["samples"] for c in cols}})
+
+
+# ---------------------------------------------------------------------------------------------
+# Regression with latent noise (GNSS station velocities)
+
+
+class RegressionResult(_Result):
+    """A station component's trajectory and noise fit (see latent.regress)."""
+
+    _fields = ("status", "message", "method", "station", "component", "noise_model", "n_grid",
+               "n_observed", "missing_fraction", "t_ref_mjd", "dropped_steps", "grid_mjd",
+               "observed", "fitted", "residuals", "covariance", "objective", "timings_s",
+               "trend_per", "unit")
+
+    def __init__(self, d: Dict[str, Any]):
+        super().__init__(d)
+        self.observed = np.asarray(d["observed"]) > 0.5
+        self.residual_wv = d.get("residual_wv")
+        self.coefficients = self._table(d["coefficients"], d.get("se_white_noise"))
+        self.derived = self._table(d["derived"])
+        self.noise = self._table(d["noise"])
+
+    @staticmethod
+    def _table(t: Dict[str, Any], white: Any = None) -> List[Dict[str, Any]]:
+        rows = []
+        for i, name in enumerate(t["name"]):
+            r = {"name": name, "value": float(t["value"][i]), "se": float(t["se"][i]),
+                 "lo": float(t["lo"][i]), "hi": float(t["hi"][i]), "unit": t["unit"][i]}
+            if white is not None:
+                r["se_white_noise"] = float(white[i])
+            rows.append(r)
+        return rows
+
+    def __getitem__(self, name: str) -> Dict[str, Any]:
+        """The row of a coefficient, derived quantity or noise parameter by name."""
+        for r in self.coefficients + self.derived + self.noise:
+            if r["name"] == name:
+                return r
+        raise KeyError(name)
+
+    @property
+    def trend(self) -> Dict[str, Any]:
+        return self["trend"]
+
+    def rows(self) -> List[Dict[str, Any]]:
+        """The rows of ``latent regress --csv``: name, value, se, lo, hi, unit."""
+        keys = ("name", "value", "se", "lo", "hi", "unit")
+        return [{k: r[k] for k in keys} for r in self.coefficients + self.derived + self.noise]
+
+    def to_dataframe(self):
+        import pandas as pd
+        return pd.DataFrame(self.rows(), columns=["name", "value", "se", "lo", "hi", "unit"])
+
+    def to_dict(self) -> Dict[str, Any]:
+        out = super().to_dict()
+        out.update(coefficients=self.coefficients, derived=self.derived, noise=self.noise,
+                   residual_wv=_plain(self.residual_wv) if self.residual_wv else None)
+        return out
+
+    def _title(self) -> str:
+        who = " ".join(x for x in (self.station, f"({self.component})" if self.component else "")
+                       if x)
+        return (f"{who}: {self.n_observed} of {self.n_grid} days "
+                f"({100 * self.missing_fraction:.3g} % missing), method {self.method}, noise "
+                f"{self.noise_model or 'white (OLS)'}, status {self.status}")
+
+    def _table_rows(self):
+        return [[r["name"], _fmt(r["value"]), _fmt(r["se"]), _fmt(r["lo"]), _fmt(r["hi"]),
+                 r["unit"]] for r in self.coefficients + self.derived + self.noise]
+
+    def __repr__(self) -> str:
+        return (f"<latent.RegressionResult {self._title()}>\n"
+                + _table_text(["name", "value", "se", "lo", "hi", "unit"], self._table_rows()))
+
+    def _repr_html_(self) -> str:
+        return _table_html(["name", "value", "se", "lo", "hi", "unit"], self._table_rows(),
+                           _html.escape(self._title()))
+
+
+def regress(series: Any, model: Any = "WN+PL", method: str = "gmwmx", *, mjd: Any = None,
+            component: Optional[str] = None, seasonal: int = 1, steps: Any = None,
+            steps_file: Any = None, postseismic: Optional[str] = None,
+            header_offsets: bool = True, per: str = "year", levels: Optional[int] = None,
+            confidence: float = 0.95, sampling_days: Optional[float] = None,
+            unit: str = "m") -> RegressionResult:
+    if isinstance(series, (str, _os.PathLike)):
+        series = read_gnss(series, component=component)
+    elif component is not None:
+        raise ValueError("component applies to a file name; pass the file's path")
+    if isinstance(series, GnssSeries):
+        if mjd is not None:
+            raise ValueError("mjd is taken from the GnssSeries; leave it unset")
+        t = np.ascontiguousarray(series.mjd, dtype=np.float64)
+        y = np.ascontiguousarray(series.value, dtype=np.float64)
+        offsets = list(series.offsets_mjd) if header_offsets else []
+        station, comp, unit = series.station, series.component, series.unit
+        period = series.sampling_period_days if sampling_days is None else float(sampling_days)
+    else:
+        if mjd is None:
+            raise ValueError("give the epochs (mjd=...) with a value array, or a GnssSeries/path")
+        t = _as_series(mjd, "mjd")
+        y = _as_series(series, "series")
+        offsets, station, comp = [], "", ""
+        period = 1.0 if sampling_days is None else float(sampling_days)
+    user = []
+    for s in ([] if steps is None else ([steps] if isinstance(steps, (str, int, float)) else steps)):
+        user.append(float(s) if not isinstance(s, str) else _latent.parse_epoch_mjd(s))
+    file_steps = []
+    if steps_file is not None:
+        if not station:
+            raise ValueError("steps_file needs the station name: pass a GnssSeries or a path")
+        file_steps = [(float(s["mjd"]), bool(s["earthquake"]))
+                      for s in read_ngl_steps(steps_file, station)]
+    relax = None
+    if postseismic is not None:
+        if steps_file is None:
+            raise ValueError("postseismic applies to the earthquakes of steps_file; give it")
+        kind, _, tau = str(postseismic).partition(":")
+        try:
+            tau_days = float(tau)
+        except ValueError:
+            raise ValueError(f"postseismic {postseismic!r}: expected 'exp:TAU' or 'log:TAU'")
+        if not (tau_days > 0 and _math.isfinite(tau_days)):
+            raise ValueError(f"postseismic {postseismic!r}: the relaxation time is not a "
+                             "positive number of days")
+        relax = (tau_days, kind)
+    if per not in ("year", "day"):
+        raise ValueError(f"per = {per!r}: expected 'year' or 'day'")
+    noise = None if method == "ols" and model is None else _as_model(model, 1.0)
+    d = _latent.regress(t, y, noise, str(method), int(seasonal), user, offsets, file_steps, relax,
+                        float(period), str(unit), 0 if levels is None else int(levels),
+                        1.0 - float(confidence))
+    d.update(station=station, component=comp, trend_per=per, unit=unit)
+    if per == "year":
+        c = d["coefficients"]
+        i = c["name"].index("trend")
+        for k in ("value", "se", "lo", "hi"):
+            c[k][i] *= 365.25
+        d["se_white_noise"][i] *= 365.25
+        if c["unit"][i].endswith("/day"):
+            c["unit"][i] = c["unit"][i][:-4] + "/yr"
+    r = RegressionResult(d)
+    if _failed(r.status):
+        err = EstimationError(f"{r.status} ({r.message})" if r.message else r.status)
+        err.result = r
+        raise err
+    return r
 
 
 # The reference text lives once, in the stubs (__init__.pyi); help() reads __doc__, so the

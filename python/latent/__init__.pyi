@@ -698,3 +698,65 @@ def align_static_then_course(imu: ImuSamples, gnss: GnssFixes, static_speed_m_s:
 
     Raises ValueError: fewer than 100 IMU samples in the lead-in, or no fix fast enough after
     it."""
+
+
+class RegressionResult:
+    """One station component's trajectory and noise fit (latent.regress): the numbers of
+    ``latent regress --json`` for the same file and settings.
+
+    coefficients: rows {name, value, se, lo, hi, unit, se_white_noise} for intercept, trend (per
+        year or per day, as asked), annual/semi-annual sin and cos, each step ("step_<MJD>") and
+        post-seismic term; se is the GMWMX sandwich (or GLS) error, se_white_noise the naive OLS
+        one. derived: seasonal amplitude [unit] and phase [deg] (delta method). noise: the noise
+        parameters per grid step (per day for daily series) with their intervals.
+    grid_mjd, observed, fitted, residuals: the full daily grid, its mask, Xβ̂ and y − Xβ̂ (NaN on
+        missing days). residual_wv: the residuals' Haar WV with the fitted expected WV.
+    status, message, method, noise_model, n_grid, n_observed, missing_fraction, t_ref_mjd (the
+        trend's reference epoch), dropped_steps (file steps outside the span)."""
+
+    status: str
+    message: str
+    coefficients: List[Dict[str, Any]]
+    derived: List[Dict[str, Any]]
+    noise: List[Dict[str, Any]]
+    grid_mjd: np.ndarray
+    observed: np.ndarray
+    fitted: np.ndarray
+    residuals: np.ndarray
+
+    @property
+    def trend(self) -> Dict[str, Any]:
+        """The trend row (value, se, lo, hi, unit)."""
+
+    def __getitem__(self, name: str) -> Dict[str, Any]:
+        """The row of a coefficient, derived quantity or noise parameter by name."""
+
+    def rows(self) -> List[Dict[str, Any]]:
+        """The rows of ``latent regress --csv``: name, value, se, lo, hi, unit."""
+
+    def to_dataframe(self) -> Any:
+        """The rows as a pandas DataFrame (columns name, value, se, lo, hi, unit)."""
+
+    def to_dict(self) -> Dict[str, Any]: ...
+
+
+def regress(series: Any, model: Union[Model, str, None] = "WN+PL", method: str = "gmwmx", *,
+            mjd: Optional[ArrayLike] = None, component: Optional[str] = None, seasonal: int = 1,
+            steps: Any = None, steps_file: Optional[PathLike] = None,
+            postseismic: Optional[str] = None, header_offsets: bool = True, per: str = "year",
+            levels: Optional[int] = None, confidence: float = 0.95,
+            sampling_days: Optional[float] = None, unit: str = "m") -> RegressionResult:
+    """Station velocity with latent noise (GMWMX; docs/regression.md), as ``latent regress``.
+
+    series: a file (.mom, .tenv3, .pos, CSV; `component` north/east/up for the three-component
+        ones), a GnssSeries from read_gnss, or a value array with its epochs `mjd` [MJD].
+    model: the noise, e.g. "WN+PL", "WN+FL", "WN+RW", "WN+AR1" (per grid step, values ignored).
+    method: "gmwmx" (OLS, GMWM of the residuals matched to their exact expected WV, sandwich
+        covariance), "gmwmx2" (one GLS round with the fitted noise) or "ols" (white-noise errors).
+    seasonal: 0, 1 (annual) or 2 (+ semi-annual). steps: epochs as MJD numbers or "YYYY-MM-DD"
+        (inside the span); header_offsets: also the file's own offsets (Hector "# offset").
+    steps_file: an NGL steps file (the station's equipment changes and earthquakes; those outside
+        the span are dropped and listed); postseismic: "exp:TAU" or "log:TAU" [days] after each
+        earthquake of steps_file. per: the trend per "year" (365.25 days) or "day".
+    Raises ValueError for bad input (the CLI's exit 2) and EstimationError when the noise fit
+    fails (status not_converged or numerical_failure; the result is on the exception)."""

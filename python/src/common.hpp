@@ -62,5 +62,6 @@ void bind_gmwm(py::module_& m);
 void bind_nav(py::module_& m);
 void bind_statespace(py::module_& m);
 void bind_io(py::module_& m);
+void bind_regression(py::module_& m);
 
 }  // namespace latent::python

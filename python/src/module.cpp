@@ -13,4 +13,5 @@ PYBIND11_MODULE(_latent, m) {
   latent::python::bind_nav(m);
   latent::python::bind_io(m);
   latent::python::bind_statespace(m);
+  latent::python::bind_regression(m);
 }

@@ -30,6 +30,45 @@ double Design::missing_fraction() const {
              : 1.0 - static_cast<double>(n_observed) / static_cast<double>(grid_mjd.size());
 }
 
+TrajectoryModel assemble_trajectory(double t0, double t1, int seasonal,
+                                    const std::vector<double>& user_steps,
+                                    const std::vector<double>& header_offsets,
+                                    const std::vector<StepSource>& file_steps,
+                                    const PostSeismic* relaxation,
+                                    std::vector<std::string>* dropped) {
+  TrajectoryModel tm;
+  tm.seasonal = seasonal;
+  auto inside = [&](double e) { return e > t0 && e <= t1; };
+  auto add_step = [&](double e) {
+    for (double x : tm.steps_mjd)
+      if (std::abs(x - e) < 1e-6) return;
+    tm.steps_mjd.push_back(e);
+  };
+  for (double e : user_steps) add_step(e);
+  for (double e : header_offsets) {
+    if (inside(e)) {
+      add_step(e);
+    } else if (dropped) {
+      dropped->push_back(fmt::format("header offset MJD {}", e));
+    }
+  }
+  for (const auto& st : file_steps) {
+    if (!inside(st.mjd)) {
+      if (dropped)
+        dropped->push_back(
+            fmt::format("{} step MJD {}", st.earthquake ? "earthquake" : "equipment", st.mjd));
+      continue;
+    }
+    add_step(st.mjd);
+    if (relaxation && st.earthquake) {
+      bool seen = false;
+      for (const auto& p : tm.postseismic) seen |= std::abs(p.mjd - st.mjd) < 1e-6;
+      if (!seen) tm.postseismic.push_back({st.mjd, relaxation->tau_days, relaxation->kind});
+    }
+  }
+  return tm;
+}
+
 Design build_design(std::span<const double> mjd, std::span<const double> value,
                     const TrajectoryModel& model, double sampling_days, const std::string& unit) {
   if (mjd.size() != value.size())

@@ -27,6 +27,23 @@ struct TrajectoryModel {
   std::vector<PostSeismic> postseismic;
 };
 
+// The trajectory model of one station from its sources of steps (METHODS §2.1): `user_steps`
+// (the command line: each must lie inside the span, else build_design refuses it), the file's own
+// offsets and a steps file's entries (kept inside the span (t0, t1], the others listed in
+// `dropped`: a network's files hold every station's history). Steps closer than 1e-6 day are one.
+// With `relaxation`, each earthquake of the steps file also gets a post-seismic term of that kind
+// and time.
+struct StepSource {
+  double mjd = 0.0;
+  bool earthquake = false;
+};
+TrajectoryModel assemble_trajectory(double t0, double t1, int seasonal,
+                                    const std::vector<double>& user_steps,
+                                    const std::vector<double>& header_offsets,
+                                    const std::vector<StepSource>& file_steps,
+                                    const PostSeismic* relaxation,
+                                    std::vector<std::string>* dropped);
+
 struct Design {
   std::vector<double> grid_mjd;         // t_0 + kΔ, k = 0 .. n − 1: the full grid
   std::vector<unsigned char> observed;  // 1 where the grid day has a value
