@@ -32,6 +32,9 @@ MleResult fit_mle(const SeriesView& series, const process::Model& model_in,
   model.set_rate_hz(series.rate_hz);
   const detail::SeriesMoments mom = detail::moments(y);
   model = detail::with_start_values(model, mom);
+  // A process without a finite state-space form (PL, FL, MATERN) is bad input here: the objective
+  // below would only see it as "not finite" (InvalidArgument naming the process).
+  (void)process_state_space(model);
   const Eigen::Index p = static_cast<Eigen::Index>(model.parameter_count());
 
   FilterOptions fo;

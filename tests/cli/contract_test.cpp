@@ -447,6 +447,10 @@ TEST_F(CliContract, HostileInputsGiveTheirExitCodeMessageAndNoFile) {
       {"12", "imu {nosuch.csv} --rate 100 -o {newdir}", 2, "No such file"},
       {"12", "imu {w.csv} --rate nan", 1, "expected a finite number > 0 [Hz]"},
       {"12", "allan {w.csv} --rate 1 --slopes 'WN:3-1'", 1, "first scale 3 > last scale 1"},
+      {"14", "fit {w.csv} --rate 1 --model WN+PL --method mle -o {new.json}", 2,
+       "no finite-dimensional state-space form"},
+      {"14", "fit {w.csv} --rate 1 --model WN+FL --method em -o {new.json}", 2,
+       "no closed-form M-step"},
       // 14. latent regress: GNSS series, steps, noise models, methods.
       {"14", "regress {g.mom} --model WN+PL --steps 60000 -o {new.json}", 2, "outside the span"},
       {"14", "regress {g.mom} --model WN+DR -o {new.json}", 2, "drift (DR)"},
