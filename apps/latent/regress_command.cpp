@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <fmt/core.h>
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -39,11 +40,13 @@ struct RegressArgs {
   double confidence = 0.95;
   int threads = 0;
   bool keep_going = false;
+  std::string report;  // --report FILE.html
 };
 
 struct Station {
   std::string path;
   io::GnssSeries series;
+  regression::TrajectoryModel trajectory;
   regression::Design design;
   regression::Result result;
   std::vector<std::string> dropped;  // steps from a file outside the span
@@ -89,11 +92,13 @@ void prepare(Station& st, const RegressArgs& a) {
     throw InvalidArgument(
         "--postseismic applies to the earthquakes of --steps-file; give the NGL steps file");
   }
-  const auto tm =
+  st.trajectory =
       regression::assemble_trajectory(s.mjd.front(), s.mjd.back(), a.seasonal, user_steps,
                                       a.no_header_offsets ? std::vector<double>{} : s.offsets_mjd,
                                       file_steps, relax ? &*relax : nullptr, &st.dropped);
-  st.design = regression::build_design(s.mjd, s.value, tm, s.sampling_period_days, s.unit);
+  std::sort(st.trajectory.steps_mjd.begin(), st.trajectory.steps_mjd.end());
+  st.design =
+      regression::build_design(s.mjd, s.value, st.trajectory, s.sampling_period_days, s.unit);
 }
 
 double per_factor(const RegressArgs& a) { return a.per == "year" ? kYearDays : 1.0; }
@@ -142,9 +147,9 @@ nlohmann::json station_json(const Station& st, const RegressArgs& a, bool with_s
   j["n_grid"] = r.n_grid;
   j["n_observed"] = r.n_observed;
   j["missing_fraction"] = r.missing_fraction;
-  j["steps_mjd"] = nlohmann::json::array();
-  for (std::size_t c = 0; c < d.names.size(); ++c)
-    if (d.names[c].rfind("step_", 0) == 0) j["steps_mjd"].push_back(d.names[c].substr(5));
+  j["steps_mjd"] = st.trajectory.steps_mjd;
+  j["postseismic_mjd"] = nlohmann::json::array();
+  for (const auto& p : st.trajectory.postseismic) j["postseismic_mjd"].push_back(p.mjd);
   if (!st.dropped.empty()) j["dropped_steps"] = st.dropped;
   for (std::size_t c = 0; c < r.coefficients.size(); ++c) {
     auto e = estimate_json(shown(r.coefficients[c], a));
@@ -272,9 +277,10 @@ void run(const RegressArgs& a, const OutputArgs& out) {
     double tau = 0.0;
     (void)relaxation_kind(a.postseismic, tau);
   }
+  check_report_arg(a.report);
   std::vector<std::string> inputs = a.paths;
   if (!a.steps_file.empty()) inputs.push_back(a.steps_file);
-  if (!begin_run(out, {}, inputs)) return;
+  if (!begin_run(out, {{"--report", a.report}}, inputs)) return;
   for (const auto& p : a.paths) require_input_file(p, "input");
   if (!a.steps_file.empty()) require_input_file(a.steps_file, "--steps-file");
 
@@ -326,6 +332,9 @@ void run(const RegressArgs& a, const OutputArgs& out) {
         failure.empty())
       failure = st.path + ": " + std::string(to_string(s)) + ": " + st.result.message;
   }
+  // Every output is built (and so checked) before any is written; a failed fit writes none.
+  const std::string html = failure.empty() ? report_html(a.report, j) : "";
+  if (!html.empty()) write_output(a.report, html);
   auto table = [&] {
     for (std::size_t i = 0; i < stations.size(); ++i) {
       print_station(stations[i], a);
@@ -384,5 +393,6 @@ void register_regress_command(CLI::App& app) {
                 "With several files: a file that cannot be read or fitted gets an error row "
                 "instead of stopping the run");
   add_output_args(*cmd, *out, "the estimates");
+  add_report_option(*cmd, a->report);
   cmd->callback([a, out] { run(*a, *out); });
 }

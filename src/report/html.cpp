@@ -136,6 +136,9 @@ std::string render_html(const nlohmann::json& result, const ReportOptions& optio
     case ResultKind::nav_mc:
       page = nav_mc_page(result);
       break;
+    case ResultKind::regress:
+      page = regress_page(result);
+      break;
     case ResultKind::imu:
       page = imu_page(result);
       break;

@@ -32,13 +32,15 @@ ResultKind result_kind(const nlohmann::json& result) {
   if (command == "select") return ResultKind::select;
   if (command == "imu") return ResultKind::imu;
   if (command == "nav mc") return ResultKind::nav_mc;
+  if (command == "regress") return ResultKind::regress;
   if (command == "fit") {
     (void)root.array("columns");
     return ResultKind::fit;
   }
   root.fail("command",
             "is '" + command +
-                "', expected 'fit', 'select', 'imu' or 'nav mc' (the result to report on)");
+                "', expected 'fit', 'select', 'imu', 'nav mc' or 'regress' (the result to report "
+                "on)");
 }
 
 Page fit_page(const nlohmann::json& result) {

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -190,6 +191,22 @@ TEST_F(ReportInBrowser, NavMonteCarloPageRendersEveryChartOffline) {
   expect_rendered("mc.html", 3);
   make("report mc.json -o mc2.html");
   EXPECT_EQ(read_all(dir_ / "mc.html"), read_all(dir_ / "mc2.html"));
+}
+
+// latent regress --report: the series and the residual WV.
+TEST_F(ReportInBrowser, RegressPageRendersEveryChartOffline) {
+  {
+    std::ofstream m(dir_ / "S.mom");
+    m << "# sampling period 1.0\n# offset 55400.0\n";
+    for (int k = 0; k < 1200; ++k)
+      if (k % 9 != 4)
+        m << 55000.5 + k << " " << 1e-5 * k + 2e-3 * std::sin(0.3 * k) + (k > 400 ? 3e-3 : 0.0)
+          << "\n";
+  }
+  make("regress S.mom --model WN+AR1 -q -o r.json --report r.html");
+  expect_rendered("r.html", 2);
+  make("report r.json -o r2.html");
+  EXPECT_EQ(read_all(dir_ / "r.html"), read_all(dir_ / "r2.html"));
 }
 
 // The checks can fail: a page that makes a network request (blocked by the CSP) and one whose

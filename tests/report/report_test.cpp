@@ -86,7 +86,7 @@ TEST(Report, KindsOfResult) {
   EXPECT_NE(error_of(json::array({1, 2})).find("report: /: expected a JSON object"),
             std::string::npos);
   EXPECT_NE(error_of({{"command", "wv"}})
-                .find("/command: is 'wv', expected 'fit', 'select', 'imu' or 'nav mc'"),
+                .find("/command: is 'wv', expected 'fit', 'select', 'imu', 'nav mc' or 'regress'"),
             std::string::npos);
   EXPECT_NE(error_of({{"file", "x"}}).find("/columns: missing"), std::string::npos);
 }
@@ -152,8 +152,80 @@ TEST(Report, NavMonteCarloPageShowsNeesBandAndEachFiltersEnvelope) {
   EXPECT_NE(error_of(bad).find("/filters: is empty"), std::string::npos);
 }
 
+// A `latent regress --json` result of one station: 4 grid days (one missing), two WV levels.
+json regress_result() {
+  json e = {{"name", "intercept"}, {"value", 1.5}, {"se", 0.1},
+            {"lo", 1.3},           {"hi", 1.7},    {"unit", "m"}};
+  json t = {{"name", "trend"},       {"value", 0.003}, {"se", 1e-4},
+            {"lo", 0.0028},          {"hi", 0.0032},   {"unit", "m/yr"},
+            {"se_white_noise", 1e-5}};
+  return {{"command", "regress"},
+          {"file", "S.mom"},
+          {"model", "WN+FL"},
+          {"method", "gmwmx"},
+          {"station", "S"},
+          {"component", ""},
+          {"unit", "m"},
+          {"status", "ok"},
+          {"n_grid", 4},
+          {"n_observed", 3},
+          {"missing_fraction", 0.25},
+          {"steps_mjd", {55001.5}},
+          {"coefficients", {e, t}},
+          {"derived", json::array()},
+          {"noise",
+           {{{"name", "WN.sigma2"},
+             {"value", 1e-6},
+             {"se", 1e-7},
+             {"lo", 8e-7},
+             {"hi", 1.2e-6},
+             {"unit", "m²"}}}},
+          {"residual_wv",
+           {{"scale_days", {2, 4}},
+            {"variance", {1e-6, 5e-7}},
+            {"ci_low", {5e-7, 2e-7}},
+            {"ci_high", {2e-6, 1e-6}},
+            {"fitted", {9e-7, 6e-7}},
+            {"components", {{{"process", "WN"}, {"fitted", {9e-7, 6e-7}}}}}}},
+          {"series",
+           {{"mjd", {55000.5, 55001.5, 55002.5, 55003.5}},
+            {"value", {1.5, nullptr, 1.52, 1.53}},
+            {"fitted", {1.5, 1.51, 1.52, 1.53}}}}};
+}
+
+TEST(Report, RegressPageShowsSeriesStepsAndResidualWv) {
+  const json r = regress_result();
+  EXPECT_EQ(result_kind(r), ResultKind::regress);
+  const Page p = regress_page(r);
+  ASSERT_EQ(p.sections.size(), 1u);
+  EXPECT_EQ(p.chart_count(), 2);
+  const json& series = chart_spec(p, 0, 0);
+  // Observed days only (the missing one is not a point), in mm relative to the intercept.
+  EXPECT_EQ(series["layer"][0]["data"]["values"].size(), 3u);
+  EXPECT_NEAR(series["layer"][0]["data"]["values"][1]["y"].get<double>(), 20.0, 1e-12);
+  EXPECT_EQ(series["layer"][1]["data"]["values"].size(), 4u);  // the fitted curve: every day
+  EXPECT_EQ(series["layer"][2]["mark"]["type"], "rule");       // the step
+  EXPECT_DOUBLE_EQ(series["layer"][2]["data"]["values"][0]["mjd"].get<double>(), 55001.5);
+  const json& wv = chart_spec(p, 0, 1);
+  EXPECT_EQ(wv["layer"][2]["data"]["values"].size(), 4u);  // total + one component, 2 levels
+  EXPECT_NE(p.sections[0].blocks.back().html.find("WN.sigma2"), std::string::npos);
+  // Several stations: a table of trends, then one section per station that has a result.
+  json many = {{"command", "regress"}, {"model", "WN+FL"}};
+  json st = r;
+  st.erase("series");
+  many["stations"] = {st, {{"file", "bad.mom"}, {"status", "error"}, {"message", "oops"}}};
+  const Page q = regress_page(many);
+  ASSERT_EQ(q.sections.size(), 2u);
+  EXPECT_NE(q.sections[0].blocks[0].html.find("oops"), std::string::npos);
+  EXPECT_EQ(q.chart_count(), 1);  // the WV chart (the series is only in a one-station result)
+  json bad = r;
+  bad["residual_wv"]["fitted"] = {1.0};
+  EXPECT_NE(error_of(bad).find("/residual_wv/fitted"), std::string::npos);
+}
+
 TEST(Report, OneSelfContainedFileThatLoadsNothing) {
-  for (const json& r : {fit_result(), select_result(), imu_fixture(), nav_mc_result()}) {
+  for (const json& r :
+       {fit_result(), select_result(), imu_fixture(), nav_mc_result(), regress_result()}) {
     const std::string html = render_html(r);
     SCOPED_TRACE(r.value("command", "fit"));
     EXPECT_TRUE(html.starts_with("<!DOCTYPE html>"));

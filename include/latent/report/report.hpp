@@ -22,8 +22,8 @@ struct ReportOptions {
 
 // What the result is: `latent fit` (top-level "columns" of fits), `latent select`
 // ("command": "select"), the `latent imu` calibration summary ("command": "imu") or the
-// navigation Monte Carlo ("command": "nav mc").
-enum class ResultKind { fit, select, imu, nav_mc };
+// navigation Monte Carlo ("command": "nav mc") or a regression ("command": "regress").
+enum class ResultKind { fit, select, imu, nav_mc, regress };
 // The kind of `result`; InvalidArgument when it is none of them.
 ResultKind result_kind(const nlohmann::json& result);
 
@@ -54,6 +54,7 @@ Page fit_page(const nlohmann::json& fit_result);
 Page select_page(const nlohmann::json& select_result);
 Page imu_page(const nlohmann::json& imu_summary);
 Page nav_mc_page(const nlohmann::json& nav_mc_result);
+Page regress_page(const nlohmann::json& regress_result);
 
 // The page as one HTML file (UTF-8).
 std::string render_page(const Page& page);
