@@ -365,7 +365,8 @@ void register_regress_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--method", a->method,
                   "gmwmx (OLS + GMWM of the residuals, sandwich covariance), gmwmx2 (one GLS round "
-                  "with the fitted noise), ols (white-noise errors, for comparison)")
+                  "with the fitted noise), mle (exact Gaussian likelihood, stationary noise; the "
+                  "baseline), ols (white-noise errors, for comparison)")
       ->capture_default_str();
   cmd->add_option("--component", a->component, "north, east or up (.tenv3, .pos)");
   cmd->add_option("--format", a->format, "auto, mom, tenv3, pos or csv")->capture_default_str();

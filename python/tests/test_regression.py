@@ -42,7 +42,7 @@ def mom(tmp_path_factory):
 
 
 def test_identical_to_the_cli(mom, cli_json):
-    for method in ("gmwmx", "gmwmx2", "ols"):
+    for method in ("gmwmx", "gmwmx2", "ols", "mle"):
         j = cli_json("regress", mom, "--model", "WN+AR1", "--method", method, "--seasonal", "2")
         r = latent.regress(mom, "WN+AR1", method, seasonal=2)
         assert r.status == j["status"]
@@ -89,7 +89,7 @@ def test_units_steps_and_table(mom):
 def test_bad_input(mom):
     with pytest.raises(ValueError, match="outside the span"):
         latent.regress(mom, "WN", steps=[60000])
-    with pytest.raises(ValueError, match="expected gmwmx, gmwmx2 or ols"):
+    with pytest.raises(ValueError, match="expected gmwmx, gmwmx2, mle or ols"):
         latent.regress(mom, "WN", "mle2")
     with pytest.raises(ValueError, match="drift"):
         latent.regress(mom, "WN+DR")
@@ -110,3 +110,5 @@ def test_dobs_matches_the_published_gmwmx_trend():
     r = latent.regress(SHARED / "gnss" / "dobs_gmwmx_example.mom", "WN+PL", per="day")
     assert r.trend["value"] == pytest.approx(8.351512e-06, abs=1e-12)
     assert abs(r.trend["value"] - 8.451006e-06) < r.trend["se"]  # Hector's MLE trend
+    m = latent.regress(SHARED / "gnss" / "dobs_gmwmx_example.mom", "WN+PL", "mle", per="day")
+    assert m.trend["value"] == pytest.approx(8.451006e-06, rel=3e-6)  # Hector's MLE trend

@@ -170,6 +170,8 @@ Eigen::VectorXd nnls(const Eigen::MatrixXd& B, const Eigen::VectorXd& y, const E
   return out;
 }
 
+}  // namespace
+
 std::string parameter_unit(const std::string& u, const std::string& series_unit, double step) {
   std::string out = u;
   const std::string diamond = "◇";
@@ -178,8 +180,6 @@ std::string parameter_unit(const std::string& u, const std::string& series_unit,
   if (out == "1/s") out = step == 1.0 ? "1/day" : fmt::format("1/({:g} days)", step);
   return out;
 }
-
-}  // namespace
 
 int variance_parameter(const process::Process& p) {
   const auto info = p.parameter_info();
@@ -350,8 +350,10 @@ NoiseFit fit_noise(const NoiseFitInput& in, const process::Model& noise_in, Timi
       bool edge = false;
       if (static_cast<int>(i) == vi[c]) {
         edge = v < 1e-8;  // of the residuals' mean square
-      } else if (info[i].domain != process::Domain::real) {
-        edge = std::abs(ui) > 9.0;  // |κ|, |φ| within 1e-7 of ±1; β, λ beyond e^{±9}
+      } else if (info[i].domain == process::Domain::correlation ||
+                 info[i].domain == process::Domain::unit ||
+                 info[i].domain == process::Domain::matern_shape) {
+        edge = std::abs(ui) > 9.0;  // |κ|, |φ| within 1e-7 of their bound
       }
       if (edge) {
         held[off + i] = true;

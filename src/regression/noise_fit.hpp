@@ -34,6 +34,9 @@ struct NoiseFit {
 // Index of the parameter a process's WV is proportional to (σ², γ², Q²), or −1.
 int variance_parameter(const process::Process& p);
 
+// A parameter's unit with the series unit for ◇ and GM's 1/s as 1/day (one grid step).
+std::string parameter_unit(const std::string& unit, const std::string& series_unit, double step);
+
 // Throws InvalidArgument for a noise model regress cannot use.
 void check_noise_model(const process::Model& noise);
 

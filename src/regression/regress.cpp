@@ -13,6 +13,7 @@
 #include "latent/core/distributions.hpp"
 #include "latent/core/error.hpp"
 #include "latent/gmwm/objective.hpp"
+#include "regression/mle.hpp"
 #include "regression/noise_fit.hpp"
 #include "regression/projected_wv.hpp"
 
@@ -132,15 +133,17 @@ std::string_view to_string(Method m) {
       return "gmwmx";
     case Method::gmwmx2:
       return "gmwmx2";
+    case Method::mle:
+      return "mle";
   }
   return "unknown";
 }
 
 Method parse_method(std::string_view text) {
-  for (Method m : {Method::gmwmx, Method::gmwmx2, Method::ols})
+  for (Method m : {Method::gmwmx, Method::gmwmx2, Method::ols, Method::mle})
     if (text == to_string(m)) return m;
   throw InvalidArgument(
-      fmt::format("unknown regression method '{}'; expected gmwmx, gmwmx2 or ols", text));
+      fmt::format("unknown regression method '{}'; expected gmwmx, gmwmx2, mle or ols", text));
 }
 
 Result regress(const Design& d, const process::Model& noise_in, const Options& opt) {
@@ -174,6 +177,14 @@ Result regress(const Design& d, const process::Model& noise_in, const Options& o
   res.timings.ols = seconds_since(t0);
 
   Eigen::MatrixXd cov = s2_white * A;
+  if (opt.method == Method::mle) {
+    for (std::size_t c = 0; c < noise_in.size(); ++c)
+      if (!noise_in[c].stationary())
+        throw InvalidArgument(fmt::format(
+            "--method mle needs stationary noise (its covariance is Toeplitz): {} is not; use "
+            "PL (kappa > -1) in place of FL, or --method gmwmx",
+            noise_in[c].code()));
+  }
   if (opt.method != Method::ols) {
     detail::NoiseFitInput in;
     in.design = &d;
@@ -192,8 +203,24 @@ Result regress(const Design& d, const process::Model& noise_in, const Options& o
     res.fitted_wv_components = nf.fitted_wv_components;
 
     t0 = Clock::now();
+    if (opt.method == Method::mle) {
+      process::Model start = res.noise;
+      start.set_rate_hz(1.0);
+      detail::MleFit mf = detail::fit_mle(d, start, opt.alpha);
+      res.status = mf.status;
+      res.message = mf.message;
+      res.noise = mf.model;
+      res.noise_parameters = mf.parameters;
+      beta = mf.beta;
+      cov = mf.beta_covariance;
+      res.log_likelihood = -0.5 * mf.m2ll;
+      res.likelihood_evaluations = mf.evaluations;
+      res.timings.mle = seconds_since(t0);
+    }
     const NoiseCovariance S = noise_covariance(res.noise, n);
-    if (opt.method == Method::gmwmx) {
+    if (opt.method == Method::mle) {
+      // β and its covariance from the likelihood fit (above).
+    } else if (opt.method == Method::gmwmx) {
       const Eigen::MatrixXd XtSX = d.X.transpose() * S.apply(d.X);
       cov = A * XtSX * A;
       res.timings.covariance = seconds_since(t0);

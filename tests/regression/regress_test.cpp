@@ -240,7 +240,7 @@ TEST(Regress, BadInputIsNamed) {
   expect_invalid([&] { (void)regress(d, process::Model::parse("WN+DR")); }, "drift (DR)");
   expect_invalid([&] { (void)regress(d, process::Model::parse("WN+RC")); }, "intercept");
   expect_invalid([&] { (void)regress(d, process::Model::parse("WN+2*WN")); }, "WN");
-  expect_invalid([&] { (void)parse_method("mle2"); }, "expected gmwmx, gmwmx2 or ols");
+  expect_invalid([&] { (void)parse_method("mle2"); }, "expected gmwmx, gmwmx2, mle or ols");
   Options bad;
   bad.alpha = 1.5;
   expect_invalid([&] { (void)regress(d, process::Model::parse("WN"), bad); }, "alpha");

@@ -10,6 +10,10 @@
 //                    (Σ̂ on the observed days; preconditioned conjugate gradients, FFT products).
 //   Method::ols    — OLS with the white-noise standard errors s²(XᵀX)⁻¹, for comparison only: under
 //                    coloured noise they are several times too small.
+//   Method::mle    — the exact Gaussian likelihood of the observed days (stationary noise only), β
+//   by
+//                    GLS, started from the GMWMX estimate: the baseline. One evaluation costs
+//                    O(n² + (p + k) n log n + k³) for n grid days with k missing (mle.cpp).
 //
 // Noise parameters are per sample of the grid (per day for daily series; MATHS §1), in the series'
 // unit. The noise may hold non-stationary components with stationary increments (RW, FL): the
@@ -27,7 +31,7 @@
 
 namespace latent::regression {
 
-enum class Method { ols, gmwmx, gmwmx2 };
+enum class Method { ols, gmwmx, gmwmx2, mle };
 std::string_view to_string(Method m);
 Method parse_method(std::string_view text);  // InvalidArgument naming the value and the choices
 
@@ -49,7 +53,7 @@ struct Estimate {
 
 struct Timings {
   double design = 0.0, ols = 0.0, wavelet_variance = 0.0, projection = 0.0, gmwm = 0.0,
-         covariance = 0.0, gls = 0.0, total = 0.0;  // wall-clock seconds
+         covariance = 0.0, gls = 0.0, mle = 0.0, total = 0.0;  // wall-clock seconds
 };
 
 struct Result {
@@ -75,7 +79,9 @@ struct Result {
   Eigen::VectorXd residuals;  // y − Xβ̂ on the grid, NaN where missing
   std::size_t n_grid = 0, n_observed = 0;
   double missing_fraction = 0.0;
-  int cg_iterations = 0;  // gmwmx2: the largest number of CG iterations of one solve
+  int cg_iterations = 0;           // gmwmx2: the largest number of CG iterations of one solve
+  double log_likelihood = 0.0;     // mle: at the maximum
+  int likelihood_evaluations = 0;  // mle
   Timings timings;
 };
 

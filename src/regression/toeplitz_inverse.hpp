@@ -1,0 +1,34 @@
+#pragma once
+// The inverse of a symmetric positive definite Toeplitz matrix T (first column t) in
+// Gohberg–Semencul form, from the Durbin recursion (internal; the MLE baseline of regress.hpp):
+//   T⁻¹ = (1/v) [L(a) L(a)ᵀ − L(b) L(b)ᵀ],  a = (1, −φ₁, …, −φ_{n−1}),  b = (0, a_{n−1}, …, a₁),
+// φ the order-(n − 1) prediction coefficients, v their prediction-error variance, L(c) the lower
+// triangular Toeplitz matrix with first column c. O(n²) to build, log det T = Σ_k log v_k on the
+// way, then T⁻¹y in O(n log n) (four FFT convolutions).
+#include <complex>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace latent::regression::detail {
+
+class ToeplitzInverse {
+ public:
+  // ok() is false when T is not (numerically) positive definite.
+  explicit ToeplitzInverse(std::span<const double> t);
+  bool ok() const { return ok_; }
+  double log_det() const { return log_det_; }
+  Eigen::VectorXd solve(const Eigen::VectorXd& y) const;  // T⁻¹ y
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& Y) const;
+
+ private:
+  Eigen::VectorXd lower(const std::vector<std::complex<double>>& kernel,
+                        const Eigen::VectorXd& y) const;  // L(c) y
+  std::size_t n_ = 0, L_ = 0;
+  bool ok_ = true;
+  double log_det_ = 0.0, v_ = 0.0;
+  std::vector<std::complex<double>> fa_, fb_;
+};
+
+}  // namespace latent::regression::detail
