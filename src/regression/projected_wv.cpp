@@ -147,19 +147,17 @@ ToeplitzProduct::ToeplitzProduct(std::span<const double> g) : n_(g.size()), L_(f
   std::vector<double> ker(L_, 0.0);
   for (std::size_t k = 0; k < n_; ++k) ker[k] = g[k];
   for (std::size_t k = 1; k < n_; ++k) ker[L_ - k] = g[k];
-  Eigen::FFT<double> fft;
-  fft.fwd(kernel_, ker);
+  fft_.fwd(kernel_, ker);
 }
 
 Eigen::VectorXd ToeplitzProduct::operator()(const Eigen::VectorXd& x) const {
   LATENT_ASSERT(static_cast<std::size_t>(x.size()) == n_, "Toeplitz product size");
-  Eigen::FFT<double> fft;
   std::vector<double> buf(L_, 0.0), res;
   for (std::size_t i = 0; i < n_; ++i) buf[i] = x(static_cast<Eigen::Index>(i));
   std::vector<std::complex<double>> fx;
-  fft.fwd(fx, buf);
+  fft_.fwd(fx, buf);
   for (std::size_t f = 0; f < L_; ++f) fx[f] *= kernel_[f];
-  fft.inv(res, fx);
+  fft_.inv(res, fx);
   Eigen::VectorXd y(static_cast<Eigen::Index>(n_));
   for (std::size_t i = 0; i < n_; ++i) y(static_cast<Eigen::Index>(i)) = res[i];
   return y;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <unsupported/Eigen/FFT>
 
 #include "latent/regression/design.hpp"
 
@@ -40,6 +41,7 @@ class ToeplitzProduct {
  private:
   std::size_t n_ = 0, L_ = 0;
   std::vector<std::complex<double>> kernel_;
+  mutable Eigen::FFT<double> fft_;  // its twiddle factors are kept between products
 };
 
 }  // namespace latent::regression::detail

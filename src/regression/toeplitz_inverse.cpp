@@ -3,8 +3,6 @@
 
 #include <cmath>
 
-#include <unsupported/Eigen/FFT>
-
 namespace latent::regression::detail {
 
 ToeplitzInverse::ToeplitzInverse(std::span<const double> t) : n_(t.size()) {
@@ -41,20 +39,18 @@ ToeplitzInverse::ToeplitzInverse(std::span<const double> t) : n_(t.size()) {
   a[0] = 1.0;
   for (std::size_t j = 1; j < n_; ++j) a[j] = -phi[j];
   for (std::size_t j = 1; j < n_; ++j) b[j] = a[n_ - j];
-  Eigen::FFT<double> fft;
-  fft.fwd(fa_, a);
-  fft.fwd(fb_, b);
+  fft_.fwd(fa_, a);
+  fft_.fwd(fb_, b);
 }
 
 Eigen::VectorXd ToeplitzInverse::lower(const std::vector<std::complex<double>>& kernel,
                                        const Eigen::VectorXd& y) const {
-  Eigen::FFT<double> fft;
   std::vector<double> buf(L_, 0.0), out;
   for (std::size_t i = 0; i < n_; ++i) buf[i] = y(static_cast<Eigen::Index>(i));
   std::vector<std::complex<double>> f;
-  fft.fwd(f, buf);
+  fft_.fwd(f, buf);
   for (std::size_t k = 0; k < L_; ++k) f[k] *= kernel[k];
-  fft.inv(out, f);
+  fft_.inv(out, f);
   Eigen::VectorXd r(static_cast<Eigen::Index>(n_));
   for (std::size_t i = 0; i < n_; ++i) r(static_cast<Eigen::Index>(i)) = out[i];
   return r;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <unsupported/Eigen/FFT>
 
 namespace latent::regression::detail {
 
@@ -29,6 +30,8 @@ class ToeplitzInverse {
   bool ok_ = true;
   double log_det_ = 0.0, v_ = 0.0;
   std::vector<std::complex<double>> fa_, fb_;
+  mutable Eigen::FFT<double> fft_;  // keeps its twiddle factors between products (not shared
+                                    // between threads: one ToeplitzInverse per evaluation)
 };
 
 }  // namespace latent::regression::detail
