@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -215,6 +216,17 @@ Result regress(const Design& d, const process::Model& noise_in, const Options& o
       cov = mf.beta_covariance;
       res.log_likelihood = -0.5 * mf.m2ll;
       res.likelihood_evaluations = mf.evaluations;
+      // The residuals' expected WV under the likelihood's noise (the GMWMX's was its start).
+      const detail::ProjectedWv pw = detail::projected_wv(d, res.residual_wv.levels());
+      std::vector<double> g(n, 0.0), one(n);
+      res.fitted_wv_components.resize(res.residual_wv.levels(),
+                                      static_cast<Eigen::Index>(res.noise.size()));
+      for (std::size_t c = 0; c < res.noise.size(); ++c) {
+        res.noise[c].semivariogram(one);
+        res.fitted_wv_components.col(static_cast<Eigen::Index>(c)) = pw.expected(one);
+        for (std::size_t k = 0; k < n; ++k) g[k] += one[k];
+      }
+      res.fitted_wv = pw.expected(g);
       res.timings.mle = seconds_since(t0);
     }
     const NoiseCovariance S = noise_covariance(res.noise, n);

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "json_rows.hpp"
 #include "latent/process/model.hpp"
 #include "testing/temp_dir.hpp"
 
@@ -39,14 +40,6 @@ void write_mom(const std::filesystem::path& p, int days, std::uint64_t seed, int
     std::snprintf(line, sizeof line, "%.1f %.7f\n", t, y);
     f << line;
   }
-}
-
-const json& named(const json& arr, const std::string& name) {
-  for (const auto& e : arr)
-    if (e["name"] == name) return e;
-  ADD_FAILURE() << "no entry " << name;
-  static const json none = json::object();
-  return none;
 }
 
 class RegressCli : public ::testing::Test {

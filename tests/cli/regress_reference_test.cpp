@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "json_rows.hpp"
 #include "testing/shared_data.hpp"
 #include "testing/temp_dir.hpp"
 
@@ -20,14 +21,6 @@ json regress_json(const std::string& args, const TempDir& dir) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   if (r.exit_code != 0) return json::object();
   return json::parse(r.out);
-}
-
-const json& named(const json& arr, const std::string& name) {
-  for (const auto& e : arr)
-    if (e["name"] == name) return e;
-  ADD_FAILURE() << "no entry " << name;
-  static const json none = json::object();
-  return none;
 }
 
 TEST(RegressReference, DobsAgainstPublishedGmwmxAndHector) {

@@ -3,6 +3,8 @@
 // that recover the truth within the fit's own standard errors.
 #include <gtest/gtest.h>
 
+#include "testing/gauss_legendre.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -18,29 +20,7 @@ namespace {
 using latent::process::Model;
 constexpr double kPi = std::numbers::pi;
 
-// 20-point Gauss–Legendre nodes/weights on [−1, 1] by Newton on P_20.
-struct GaussLegendre {
-  std::vector<double> x, w;
-  explicit GaussLegendre(int n) : x(n), w(n) {
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 0.0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1.0, p1 = z;
-        for (int k = 2; k <= n; ++k) {
-          const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = n * (z * p1 - p0) / (z * z - 1.0);
-        const double dz = p1 / dp;
-        z -= dz;
-        if (std::abs(dz) < 1e-16) break;
-      }
-      x[i] = z;
-      w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-    }
-  }
-};
+using latent::testing::GaussLegendre;
 
 // 2∫_0^{½} S_Δ(f) cos(2πfh) df on geometric panels toward 0 (S_Δ ~ f^{p}, p ≥ ½, at 0: the
 // panels below 2^{−50} contribute < 2^{−75}).

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/gauss_legendre.hpp"
+
 #include "latent/core/error.hpp"
 #include "latent/core/random.hpp"
 #include "latent/process/model.hpp"
@@ -22,29 +24,7 @@ using testing::rel_err;
 
 constexpr double kPi = std::numbers::pi;
 
-// n-point Gauss–Legendre rule on [−1, 1] by Newton's method on P_n (Abramowitz & Stegun 25.4.29).
-struct GaussLegendre {
-  std::vector<double> x, w;
-  explicit GaussLegendre(int n) : x(n), w(n) {
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 0.0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1.0, p1 = z;
-        for (int k = 2; k <= n; ++k) {
-          const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = n * (z * p1 - p0) / (z * z - 1.0);
-        const double dz = p1 / dp;
-        z -= dz;
-        if (std::abs(dz) < 1e-16) break;
-      }
-      x[i] = z;
-      w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-    }
-  }
-};
+using latent::testing::GaussLegendre;
 
 // ∫_0^{1/2} F(f) df for an F with an integrable power singularity F ~ c f^p (p > −1) at 0:
 // geometric panels [2^{−k−2}, 2^{−k−1}] (each subdivided so that a cos(2π f h) or sin⁴(π f m)
