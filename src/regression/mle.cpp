@@ -2,8 +2,9 @@
 // grid has a Toeplitz covariance T; the observed days' covariance Σ_O is T without the missing rows
 // and columns M, and with C = T⁻¹E_M (the columns of T⁻¹ at the missing days)
 //   Σ_O⁻¹ = (T⁻¹)_OO − (T⁻¹)_OM C_MM⁻¹ (T⁻¹)_MO,   log det Σ_O = log det T + log det C_MM.
-// T⁻¹ comes from the Durbin recursion (O(n²)) in Gohberg–Semencul form (O(n log n) per product), so
-// one evaluation costs O(n² + (p + 1 + k) n log n + k³), k missing days. β is profiled out by GLS
+// T⁻¹ comes from the Durbin recursion (O(n²)) in Gohberg–Semencul form (O(n log n) per product, and
+// C_MM from its diagonal sums in O(n²)), so one evaluation costs O(n² + (p + 1) n log n + k³), k
+// missing days. β is profiled out by GLS
 // and the noise's overall scale analytically; the others by BFGS on the unconstrained parameters
 // (central-difference gradient), started from the GMWMX estimate.
 #include <algorithm>
@@ -36,7 +37,6 @@ struct Evaluation {
 struct Problem {
   const Design* d = nullptr;
   std::vector<Eigen::Index> missing;
-  Eigen::MatrixXd EM;  // n × k unit columns at the missing days
 
   Evaluation evaluate(const process::Model& m, bool profile_scale) const {
     Evaluation out;
@@ -57,16 +57,14 @@ struct Problem {
     Eigen::VectorXd XSy = d->X.transpose() * wy;
     double ySy = d->y.dot(wy), log_det = Ti.log_det();
     if (k > 0) {
-      const Eigen::MatrixXd C = Ti.solve(EM);
-      Eigen::MatrixXd CMM(k, k), WM(k, W.cols());
+      const Eigen::MatrixXd CMM = Ti.block(missing);
+      Eigen::MatrixXd WM(k, W.cols());
       Eigen::VectorXd wyM(k);
       for (Eigen::Index a = 0; a < k; ++a) {
         const Eigen::Index ia = missing[static_cast<std::size_t>(a)];
-        for (Eigen::Index b = 0; b < k; ++b) CMM(a, b) = C(ia, b);
         WM.row(a) = W.row(ia);
         wyM(a) = wy(ia);
       }
-      CMM = 0.5 * (CMM + CMM.transpose()).eval();
       const Eigen::LLT<Eigen::MatrixXd> llt(CMM);
       if (llt.info() != Eigen::Success) return out;
       const Eigen::MatrixXd iW = llt.solve(WM);
@@ -181,10 +179,6 @@ MleFit fit_mle(const Design& d, const process::Model& start_model, double alpha)
   pb.d = &d;
   for (std::size_t i = 0; i < d.observed.size(); ++i)
     if (!d.observed[i]) pb.missing.push_back(static_cast<Eigen::Index>(i));
-  pb.EM = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(d.grid_mjd.size()),
-                                static_cast<Eigen::Index>(pb.missing.size()));
-  for (std::size_t a = 0; a < pb.missing.size(); ++a)
-    pb.EM(pb.missing[a], static_cast<Eigen::Index>(a)) = 1.0;
 
   // The first component's variance is the scale (profiled): it is held at 1 in u, the others are
   // ratios to it. Shape parameters start inside their domain (|κ|, |φ| ≤ 0.995).

@@ -41,6 +41,32 @@ ToeplitzInverse::ToeplitzInverse(std::span<const double> t) : n_(t.size()) {
   for (std::size_t j = 1; j < n_; ++j) b[j] = a[n_ - j];
   fft_.fwd(fa_, a);
   fft_.fwd(fb_, b);
+  a_.assign(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(n_));
+  b_.assign(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n_));
+}
+
+Eigen::MatrixXd ToeplitzInverse::block(const std::vector<Eigen::Index>& idx) const {
+  const auto k = static_cast<Eigen::Index>(idx.size());
+  Eigen::MatrixXd out(k, k);
+  // Pairs (r ≤ c) by difference d = idx[c] − idx[r]; within a bucket in increasing idx[r].
+  std::vector<std::vector<std::pair<Eigen::Index, Eigen::Index>>> by_d(n_);
+  for (Eigen::Index r = 0; r < k; ++r)
+    for (Eigen::Index c = r; c < k; ++c)
+      by_d[static_cast<std::size_t>(idx[static_cast<std::size_t>(c)] -
+                                    idx[static_cast<std::size_t>(r)])]
+          .push_back({r, c});
+  for (std::size_t d = 0; d < n_; ++d) {
+    const auto& pairs = by_d[d];
+    if (pairs.empty()) continue;
+    double sum = 0.0;
+    std::size_t l = 0;
+    for (const auto& [r, c] : pairs) {
+      const auto i = static_cast<std::size_t>(idx[static_cast<std::size_t>(r)]);
+      for (; l <= i; ++l) sum += a_[l] * a_[l + d] - b_[l] * b_[l + d];
+      out(r, c) = out(c, r) = sum / v_;
+    }
+  }
+  return out;
 }
 
 Eigen::VectorXd ToeplitzInverse::lower(const std::vector<std::complex<double>>& kernel,

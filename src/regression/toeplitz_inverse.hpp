@@ -22,6 +22,10 @@ class ToeplitzInverse {
   double log_det() const { return log_det_; }
   Eigen::VectorXd solve(const Eigen::VectorXd& y) const;  // T⁻¹ y
   Eigen::MatrixXd solve(const Eigen::MatrixXd& Y) const;
+  // (T⁻¹)_{idx, idx} for strictly increasing indices, from the Gohberg–Semencul sums along each
+  // diagonal: (T⁻¹)_{i, i+d} = (1/v) Σ_{l=0}^{i} (a_l a_{l+d} − b_l b_{l+d}). O(n · #differences)
+  // ≤ O(n²) time and O(|idx|²) memory, instead of |idx| products.
+  Eigen::MatrixXd block(const std::vector<Eigen::Index>& idx) const;
 
  private:
   Eigen::VectorXd lower(const std::vector<std::complex<double>>& kernel,
@@ -29,6 +33,7 @@ class ToeplitzInverse {
   std::size_t n_ = 0, L_ = 0;
   bool ok_ = true;
   double log_det_ = 0.0, v_ = 0.0;
+  std::vector<double> a_, b_;  // the generators (length n)
   std::vector<std::complex<double>> fa_, fb_;
   mutable Eigen::FFT<double> fft_;  // keeps its twiddle factors between products (not shared
                                     // between threads: one ToeplitzInverse per evaluation)

@@ -30,6 +30,14 @@ TEST(ToeplitzInverse, MatchesDenseInverseAndLogDeterminant) {
     const Eigen::MatrixXd Y = Eigen::MatrixXd::Random(n, 3);
     const Eigen::MatrixXd X = T.llt().solve(Y);
     EXPECT_LT((Ti.solve(Y) - X).cwiseAbs().maxCoeff(), 1e-9 * X.cwiseAbs().maxCoeff()) << text;
+    const std::vector<Eigen::Index> idx = {0, 3, 4, 17, 40, 59, 60};
+    const Eigen::MatrixXd Tinv = T.inverse();
+    const Eigen::MatrixXd blk = Ti.block(idx);
+    for (std::size_t r = 0; r < idx.size(); ++r)
+      for (std::size_t c = 0; c < idx.size(); ++c)
+        EXPECT_NEAR(blk(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)),
+                    Tinv(idx[r], idx[c]), 1e-9 * Tinv.cwiseAbs().maxCoeff())
+            << text;
     const double ld = 2.0 * Eigen::MatrixXd(T.llt().matrixL()).diagonal().array().log().sum();
     EXPECT_NEAR(Ti.log_det(), ld, 1e-9 * std::abs(ld) + 1e-9) << text;
   }

@@ -13,7 +13,7 @@
 //   Method::mle    — the exact Gaussian likelihood of the observed days (stationary noise only), β
 //   by
 //                    GLS, started from the GMWMX estimate: the baseline. One evaluation costs
-//                    O(n² + (p + k) n log n + k³) for n grid days with k missing (mle.cpp).
+//                    O(n² + p n log n + k³) for n grid days with k missing (mle.cpp).
 //
 // Noise parameters are per sample of the grid (per day for daily series; MATHS §1), in the series'
 // unit. The noise may hold non-stationary components with stationary increments (RW, FL): the
