@@ -6,3 +6,6 @@ foreach(src IN LISTS bench_srcs)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE latent::latent benchmark::benchmark fmt::fmt)
 endforeach()
+# regression_benchmark reads ../shared/data/gnss (LATENT_SHARED_DATA overrides it; skipped if absent).
+target_compile_definitions(regression_benchmark PRIVATE
+  LATENT_SHARED_DATA_DEFAULT="${PROJECT_SOURCE_DIR}/../shared/data")
