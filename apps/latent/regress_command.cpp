@@ -101,6 +101,23 @@ void prepare(Station& st, const RegressArgs& a) {
       regression::build_design(s.mjd, s.value, st.trajectory, s.sampling_period_days, s.unit);
 }
 
+// With several stations only the estimates are written: the daily series, the design and the
+// fitted curves are released as each station finishes (memory stays flat for a whole network).
+void compact(Station& st) {
+  auto& s = st.series;
+  if (!s.mjd.empty()) s.mjd = {s.mjd.front(), s.mjd.back()};
+  s.value = {};
+  s.sigma = {};
+  auto& d = st.design;
+  d.grid_mjd = {};
+  d.observed = {};
+  d.y = {};
+  d.X = {};
+  d.X_all = {};
+  st.result.fitted = {};
+  st.result.residuals = {};
+}
+
 double per_factor(const RegressArgs& a) { return a.per == "year" ? kYearDays : 1.0; }
 
 // The trend per year (or day) and its unit; other estimates unchanged.
@@ -299,6 +316,7 @@ void run(const RegressArgs& a, const OutputArgs& out) {
     try {
       prepare(stations[i], a);
       stations[i].result = regression::regress(stations[i].design, noise, opt);
+      if (stations.size() > 1) compact(stations[i]);
     } catch (const std::exception& e) {
       if (a.keep_going) {
         stations[i].error = e.what();
