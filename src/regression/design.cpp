@@ -187,17 +187,6 @@ Design build_design(std::span<const double> mjd, std::span<const double> value,
     d.names.push_back(col.name);
     d.units.push_back(col.unit);
   }
-  // A step needs observed days on both sides, or it is the intercept (or nothing).
-  for (Eigen::Index c = 0; c < p; ++c) {
-    const auto& nm = d.names[static_cast<std::size_t>(c)];
-    if (nm.rfind("step_", 0) != 0) continue;
-    const double on = d.X.col(c).sum();
-    if (on < 0.5 || on > static_cast<double>(d.n_observed) - 0.5)
-      throw InvalidArgument(fmt::format(
-          "{}: no observed day {} it (all days missing in that window): the step cannot be "
-          "estimated",
-          nm, on < 0.5 ? "after" : "before"));
-  }
   // Rank on the observed rows, on columns scaled to unit norm.
   Eigen::MatrixXd Xs = d.X;
   for (Eigen::Index c = 0; c < p; ++c) {

@@ -169,12 +169,9 @@ Minimum bfgs(const F& f, Eigen::VectorXd x, int max_iter) {
 
 MleFit fit_mle(const Design& d, const process::Model& start_model, double alpha) {
   MleFit out;
+  // regress() refuses non-stationary noise before the GMWMX start is fitted.
   for (std::size_t c = 0; c < start_model.size(); ++c)
-    if (!start_model[c].stationary())
-      throw InvalidArgument(fmt::format(
-          "--method mle needs stationary noise (its covariance is Toeplitz): {} is not; use "
-          "PL (κ > −1) in place of FL, or --method gmwmx",
-          start_model[c].code()));
+    LATENT_ASSERT(start_model[c].stationary(), "fit_mle: non-stationary noise");
   Problem pb;
   pb.d = &d;
   for (std::size_t i = 0; i < d.observed.size(); ++i)

@@ -23,7 +23,7 @@ struct MleFit {
 };
 
 // Maximises the likelihood of the observed days over β (GLS) and the noise, from `start` (values
-// set, rate 1 per grid step). InvalidArgument for a non-stationary component.
+// set, rate 1 per grid step, every component stationary: regress() checks it).
 MleFit fit_mle(const Design& d, const process::Model& start, double alpha);
 
 }  // namespace latent::regression::detail

@@ -33,12 +33,8 @@ struct Evaluator {
   mutable std::vector<double> g, one;
 
   Eigen::VectorXd total(const process::Model& m) const {
-    g.assign(n, 0.0);
-    one.resize(n);
-    for (std::size_t c = 0; c < m.size(); ++c) {
-      m[c].semivariogram(one);
-      for (std::size_t k = 0; k < n; ++k) g[k] += one[k];
-    }
+    g.resize(n);
+    m.semivariogram(g);
     return pw->expected(g);
   }
   Eigen::VectorXd component(const process::Process& p) const {

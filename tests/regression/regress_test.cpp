@@ -239,7 +239,7 @@ TEST(Regress, BadInputIsNamed) {
   expect_invalid([&] { (void)regress(d, process::Model()); }, "noise model is empty");
   expect_invalid([&] { (void)regress(d, process::Model::parse("WN+DR")); }, "drift (DR)");
   expect_invalid([&] { (void)regress(d, process::Model::parse("WN+RC")); }, "intercept");
-  expect_invalid([&] { (void)regress(d, process::Model::parse("WN+2*WN")); }, "WN");
+  expect_invalid([&] { (void)regress(d, process::Model::parse("WN+2*WN")); }, "not identifiable");
   expect_invalid([&] { (void)parse_method("mle2"); }, "expected gmwmx, gmwmx2, mle or ols");
   Options bad;
   bad.alpha = 1.5;

@@ -61,8 +61,9 @@ struct Design {
 // Builds the design on the grid of step `sampling_days`. `mjd` must be strictly increasing and on
 // the grid (within 1 % of Δ; a PBO epoch at 12:00 is fine). A step starts on the first grid day >
 // its epoch − 1e-6 (METHODS §2.1). Throws InvalidArgument naming the problem: fewer observed epochs
-// than columns + 2, an epoch off the grid, a step or earthquake outside the span, a step with no
-// observed day before or after it, duplicated steps, a seasonal order other than 0, 1, 2, or a
+// than columns + 2, an epoch off the grid, a step or earthquake outside the span (the first and
+// last epochs are observed, so a step inside it has observed days on both sides), duplicated
+// steps, a seasonal order other than 0, 1, 2, or a
 // rank-deficient design (columns that the observed days cannot tell apart, e.g. a step inside a gap
 // that also holds another step).
 Design build_design(std::span<const double> mjd, std::span<const double> value,
