@@ -3,12 +3,13 @@
 // added):
 //  - DOBS (`../shared/data/gnss/dobs_gmwmx_example.mom`, 5 559 daily epochs, WN+PL, one seasonal
 //    term, the two header offsets): median wall time of read + build_design + regress() for
-//    gmwmx, gmwmx2 and ols; target for gmwmx < 0.1 s. Published (not measured here; ../shared/data/
-//    README.md): R gmwmx 1.66 s, Hector MLE 431 s on the same file. Skipped with a message when
-//    ../shared/data is absent (LATENT_SHARED_DATA overrides the path).
+//    gmwmx, gmwmx2, ols and mle (the exact likelihood, in the first kMleReps repetitions only: it
+//    takes seconds); target for gmwmx < 0.1 s, and the mle/gmwmx ratio. Published (not measured
+//    here; ../shared/data/README.md): R gmwmx 1.66 s, Hector MLE 431 s on the same file. Skipped
+//    with a message when ../shared/data is absent (LATENT_SHARED_DATA overrides the path).
 //  - A simulated 20-year daily series (7305 days, WN + PL(κ = −0.8), three steps, 20 % missing in
-//    runs of mean length 5): the same three fits, with regress()'s own stage timings.
-// Every repetition times all three methods back to back on the same design, so the ratios share the
+//    runs of mean length 5): the same four fits, with regress()'s own stage timings.
+// Every repetition times the methods back to back on the same design, so the ratios share the
 // machine's state; the counters are medians over the repetitions (Iterations(kReps)).
 // Run: build/<dir>/bench/regression_benchmark (preset release); bench/compare/regress_speed.sh
 // times the whole CLI and a 1000-station network.
@@ -34,6 +35,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using latent::regression::Method;
 constexpr int kReps = 21;
+constexpr int kMleReps = 5;
 
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -94,16 +96,17 @@ latent::regression::Design design_of(const Series& s) {
 // Times build_design + regress for each method (and, for DOBS, the read) per repetition.
 void run(benchmark::State& state, bool dobs) {
   const auto model = latent::process::Model::parse("WN+PL");
-  const Method methods[] = {Method::gmwmx, Method::gmwmx2, Method::ols};
-  std::vector<double> t_read, t_method[3];
+  const Method methods[] = {Method::gmwmx, Method::gmwmx2, Method::ols, Method::mle};
+  std::vector<double> t_read, t_method[4];
   std::vector<double> wv, projection, gmwm, covariance, gls;
   double trend_per_yr = NAN;
-  int cg_iterations = 0;
+  int cg_iterations = 0, mle_evaluations = 0, rep = 0;
   for (auto _ : state) {
     const auto t0 = Clock::now();
     const Series s = dobs ? read_dobs() : simulated();
     t_read.push_back(seconds(t0, Clock::now()));
-    for (int m = 0; m < 3; ++m) {
+    for (int m = 0; m < 4; ++m) {
+      if (m == 3 && rep >= kMleReps) break;
       const auto a = Clock::now();
       const auto d = design_of(s);
       latent::regression::Options o;
@@ -122,7 +125,9 @@ void run(benchmark::State& state, bool dobs) {
         gls.push_back(r.timings.gls);
         cg_iterations = r.cg_iterations;
       }
+      if (m == 3) mle_evaluations = r.likelihood_evaluations;
     }
+    ++rep;
     state.SetIterationTime(t_method[0].back());
   }
   const double ols = median(t_method[2]);
@@ -132,6 +137,10 @@ void run(benchmark::State& state, bool dobs) {
   state.counters["ols_s"] = ols;
   state.counters["gmwmx/ols"] = median(t_method[0]) / ols;
   state.counters["gmwmx2/ols"] = median(t_method[1]) / ols;
+  state.counters["mle_s"] = median(t_method[3]);
+  state.counters["mle/ols"] = median(t_method[3]) / ols;
+  state.counters["mle/gmwmx"] = median(t_method[3]) / median(t_method[0]);
+  state.counters["mle_evals"] = mle_evaluations;
   state.counters["wv_s"] = median(wv);
   state.counters["proj_s"] = median(projection);
   state.counters["gmwm_s"] = median(gmwm);

@@ -181,6 +181,10 @@ nlohmann::json station_json(const Station& st, const RegressArgs& a, bool with_s
   if (r.method != regression::Method::ols) {
     j["noise_model"] = r.noise.to_string();
     j["objective"] = r.objective;
+    if (r.method == regression::Method::mle) {
+      j["log_likelihood"] = r.log_likelihood;
+      j["likelihood_evaluations"] = r.likelihood_evaluations;
+    }
     nlohmann::json w;
     const auto& wv = r.residual_wv;
     std::vector<double> scale_days;
@@ -383,8 +387,8 @@ void register_regress_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--method", a->method,
                   "gmwmx (OLS + GMWM of the residuals, sandwich covariance), gmwmx2 (one GLS round "
-                  "with the fitted noise), mle (exact Gaussian likelihood, stationary noise; the "
-                  "baseline), ols (white-noise errors, for comparison)")
+                  "with the fitted noise), mle (exact Gaussian likelihood; of the increments "
+                  "with FL or RW; the baseline), ols (white-noise errors, for comparison)")
       ->capture_default_str();
   cmd->add_option("--component", a->component, "north, east or up (.tenv3, .pos)");
   cmd->add_option("--format", a->format, "auto, mom, tenv3, pos or csv")->capture_default_str();

@@ -2,7 +2,8 @@
 # Whole-run times of `latent regress` (issue 14), each against the same run with --method ols (the
 # same reading, design and output, without the noise fit), measured in the same script:
 #  1. DOBS (../shared/data/gnss/dobs_gmwmx_example.mom, 5 559 days, WN+PL): median wall time of
-#     RUNS runs of the CLI with each method (target: gmwmx < 0.1 s). Skipped with a message when
+#     RUNS runs of the CLI with each method (target: gmwmx < 0.1 s; mle, the exact likelihood, is
+#     the in-tree baseline of the same fit: its ratio to gmwmx is printed). Skipped with a message when
 #     the file is absent. The in-process regress() times are bench/regression_benchmark.cpp's.
 #  2. A network of STATIONS simulated 10-year daily stations (.mom files, written once into
 #     $NET_DIR, default /tmp/latent_gnss_net_<STATIONS>): WN σ² = (1.5 mm)² + PL(κ = −0.8,
@@ -39,14 +40,15 @@ echo "# $(date -u '+%F %H:%M UTC'), load $(cut -d' ' -f1-3 /proc/loadavg), $(git
 if [ -f "$dobs" ]; then
   declare -A t
   for i in $(seq "$runs"); do  # interleaved: the three methods share the machine's state
-    for m in ols gmwmx gmwmx2; do
+    for m in ols gmwmx gmwmx2 mle; do
       t[$m]+="$(time_it "$latent" regress "$dobs" --model WN+PL --method "$m") "
     done
   done
-  for m in ols gmwmx gmwmx2; do t[$m]=$(printf '%s\n' ${t[$m]} | median); done
-  printf '\n| DOBS, 5 559 days, `latent regress FILE --model WN+PL --method M` | median wall of %s runs | ratio to ols |\n|---|---|---|\n' "$runs"
-  for m in ols gmwmx gmwmx2; do
-    printf '| %s | %.3f s | %.2f |\n' "$m" "${t[$m]}" "$(ratio "${t[$m]}" "${t[ols]}")"
+  for m in ols gmwmx gmwmx2 mle; do t[$m]=$(printf '%s\n' ${t[$m]} | median); done
+  printf '\n| DOBS, 5 559 days, `latent regress FILE --model WN+PL --method M` | median wall of %s runs | ratio to ols | ratio to gmwmx |\n|---|---|---|---|\n' "$runs"
+  for m in ols gmwmx gmwmx2 mle; do
+    printf '| %s | %.3f s | %.2f | %.2f |\n' "$m" "${t[$m]}" "$(ratio "${t[$m]}" "${t[ols]}")" \
+      "$(ratio "${t[$m]}" "${t[gmwmx]}")"
   done
   printf '| R gmwmx (published, ../shared/data/README.md; not measured) | 1.66 s | |\n'
   printf '| Hector MLE (published, same source; not measured) | 431 s | |\n'

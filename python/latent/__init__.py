@@ -894,10 +894,10 @@ class RegressionResult(_Result):
     _fields = ("status", "message", "method", "station", "component", "noise_model", "n_grid",
                "n_observed", "missing_fraction", "t_ref_mjd", "dropped_steps", "grid_mjd",
                "observed", "fitted", "residuals", "covariance", "objective", "timings_s",
-               "trend_per", "unit")
+               "trend_per", "unit", "log_likelihood", "likelihood_evaluations")
 
     def __init__(self, d: Dict[str, Any]):
-        super().__init__(d)
+        super().__init__({"log_likelihood": None, "likelihood_evaluations": None, **d})
         self.observed = np.asarray(d["observed"]) > 0.5
         self.residual_wv = d.get("residual_wv")
         self.coefficients = self._table(d["coefficients"], d.get("se_white_noise"))

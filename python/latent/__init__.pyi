@@ -712,7 +712,9 @@ class RegressionResult:
     grid_mjd, observed, fitted, residuals: the full daily grid, its mask, Xβ̂ and y − Xβ̂ (NaN on
         missing days). residual_wv: the residuals' Haar WV with the fitted expected WV.
     status, message, method, noise_model, n_grid, n_observed, missing_fraction, t_ref_mjd (the
-        trend's reference epoch), dropped_steps (file steps outside the span)."""
+        trend's reference epoch), dropped_steps (file steps outside the span).
+    log_likelihood, likelihood_evaluations: method "mle" only (the Gaussian log-likelihood at the
+        maximum, of the contrasts y_i − y_0 when the noise has FL or RW; its evaluation count)."""
 
     status: str
     message: str

@@ -90,6 +90,10 @@ py::dict regress(const InputArray& mjd_in, const InputArray& value_in,
   out["noise"] = estimates_dict(r.noise_parameters);
   out["noise_model"] = r.noise.size() ? r.noise.to_string() : std::string();
   out["objective"] = r.objective;
+  if (r.method == regression::Method::mle) {
+    out["log_likelihood"] = r.log_likelihood;
+    out["likelihood_evaluations"] = r.likelihood_evaluations;
+  }
   out["n_grid"] = r.n_grid;
   out["n_observed"] = r.n_observed;
   out["missing_fraction"] = r.missing_fraction;

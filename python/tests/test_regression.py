@@ -58,6 +58,20 @@ def test_identical_to_the_cli(mom, cli_json):
             assert r[e["name"]]["se"] == e["se"]
 
 
+def test_mle_with_flicker_noise_identical_to_the_cli(mom, cli_json):
+    """FL is not stationary: the MLE is that of the contrasts, with the intercept by GLS after."""
+    j = cli_json("regress", mom, "--model", "WN+FL", "--method", "mle")
+    r = latent.regress(mom, "WN+FL", "mle")
+    assert r.status == j["status"] and r.status in ("ok", "at_bound")
+    assert r.log_likelihood == j["log_likelihood"]
+    assert r.likelihood_evaluations == j["likelihood_evaluations"] > 0
+    for c in j["coefficients"]:
+        for k in ("value", "se", "lo", "hi"):
+            assert r[c["name"]][k] == c[k], (c["name"], k)
+    assert math.isfinite(r["intercept"]["se"]) and r["intercept"]["se"] > 0
+    assert latent.regress(mom, "WN+FL").log_likelihood is None  # gmwmx: no likelihood
+
+
 def test_arrays_series_and_file_agree(mom):
     s = latent.read_gnss(mom)
     a = latent.regress(mom, "WN+AR1")

@@ -4,9 +4,10 @@
 //   Σ_O⁻¹ = (T⁻¹)_OO − (T⁻¹)_OM C_MM⁻¹ (T⁻¹)_MO,   log det Σ_O = log det T + log det C_MM.
 // T⁻¹ comes from the Durbin recursion (O(n²)) in Gohberg–Semencul form (O(n log n) per product, and
 // C_MM from its diagonal sums in O(n²)), so one evaluation costs O(n² + (p + 1) n log n + k³), k
-// missing days. β is profiled out by GLS
-// and the noise's overall scale analytically; the others by BFGS on the unconstrained parameters
-// (central-difference gradient), started from the GMWMX estimate.
+// missing days. Noise with a non-stationary component (FL, RW) has no Toeplitz covariance, but its
+// increments do: then the same algebra applies to the contrasts y_i − y_0 (Problem, below). β is
+// profiled out by GLS and the noise's overall scale analytically; the others by BFGS on the
+// unconstrained parameters (central-difference gradient), started from the GMWMX estimate.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -34,30 +35,124 @@ struct Evaluation {
   Eigen::MatrixXd beta_cov;  // (XᵀΣ⁻¹X)⁻¹
 };
 
+// The vector whose likelihood is evaluated, its design and its missing entries.
+//  - Stationary noise: the grid series y (zero on missing days), X, T = Toeplitz of the noise's
+//    autocovariance; A = T⁻¹ is the full grid's precision.
+//  - Some component not stationary (FL, RW: stationary increments, no variance): the likelihood of
+//    the contrasts, i.e. of v_i = y_i − y_0 (i = 1 … n − 1; grid day 0 is observed), which does
+//    not depend on where the process is anchored. v = L w with w the increments of the noise, a
+//    stationary series (autocovariance c(k) = g(k+1) + g(k−1) − 2g(k), g the semivariogram), so
+//    the precision of v is A = D̃ᵀT⁻¹D̃, (D̃u)_k = u_k − u_{k−1}, det L = 1 and
+//    log det Cov(v) = log det T. The intercept cancels from the contrasts and is dropped from X;
+//    regress() estimates it by GLS afterwards. A_MM = (D̃ᵀT⁻¹D̃)_MM is four shifted blocks of T⁻¹.
+// With either, the observed entries' precision is the Schur complement of A at the missing ones.
 struct Problem {
   const Design* d = nullptr;
-  std::vector<Eigen::Index> missing;
+  bool increments = false;
+  Eigen::Index intercept = -1;  // the intercept's column of d->X (increments only)
+  Eigen::VectorXd y;
+  Eigen::MatrixXd X;
+  std::vector<Eigen::Index> missing;  // indices into y
+  std::vector<Eigen::Index> shifted;  // increments: T⁻¹ indices {m, m + 1} of the missing m, sorted
+  std::vector<Eigen::Index> at;       // increments: position of m in `shifted`
+  double mo = 0;                      // dimension of the observed vector
+
+  Problem(const Design& design, bool incr) : d(&design), increments(incr) {
+    const auto n = static_cast<Eigen::Index>(design.grid_mjd.size());
+    if (!increments) {
+      y = design.y;
+      X = design.X;
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (!design.observed[static_cast<std::size_t>(i)]) missing.push_back(i);
+      mo = static_cast<double>(design.n_observed);
+      return;
+    }
+    for (std::size_t c = 0; c < design.names.size(); ++c)
+      if (design.names[c] == "intercept") intercept = static_cast<Eigen::Index>(c);
+    LATENT_ASSERT(intercept >= 0 && design.observed.front() && design.observed.back(),
+                  "fit_mle: the contrasts need the intercept and observed end days");
+    const Eigen::Index p = design.X.cols();
+    y = Eigen::VectorXd::Zero(n - 1);
+    X = Eigen::MatrixXd::Zero(n - 1, p - 1);
+    Eigen::RowVectorXd x0(p - 1);
+    for (Eigen::Index c = 0, o = 0; c < p; ++c)
+      if (c != intercept) x0(o++) = design.X(0, c);
+    for (Eigen::Index i = 1; i < n; ++i) {
+      if (!design.observed[static_cast<std::size_t>(i)]) {
+        missing.push_back(i - 1);
+        continue;
+      }
+      y(i - 1) = design.y(i) - design.y(0);
+      for (Eigen::Index c = 0, o = 0; c < p; ++c)
+        if (c != intercept) X(i - 1, o++) = design.X(i, c) - x0(c < intercept ? c : c - 1);
+    }
+    for (Eigen::Index m : missing) {
+      if (shifted.empty() || shifted.back() < m) shifted.push_back(m);
+      at.push_back(static_cast<Eigen::Index>(shifted.size()) - 1);
+      shifted.push_back(m + 1);
+    }
+    mo = static_cast<double>(design.n_observed) - 1.0;
+  }
+
+  // The first column of T: the noise's autocovariance, or its increments'.
+  std::vector<double> toeplitz_column(const process::Model& m) const {
+    const auto n = d->grid_mjd.size();
+    std::vector<double> g(n), t;
+    m.semivariogram(g);
+    if (increments) {
+      t.resize(n - 1);
+      for (std::size_t k = 0; k + 1 < n; ++k)
+        t[k] = g[k + 1] + (k > 0 ? g[k - 1] : g[1]) - 2.0 * g[k];
+      return t;
+    }
+    double g0 = 0.0;
+    for (std::size_t c = 0; c < m.size(); ++c) g0 += m[c].autocovariance(0);
+    t.resize(n);
+    for (std::size_t h = 0; h < n; ++h) t[h] = g0 - g[h];
+    t[0] = g0;
+    return t;
+  }
+
+  Eigen::MatrixXd apply(const ToeplitzInverse& Ti, const Eigen::MatrixXd& Y) const {  // A Y
+    if (!increments) return Ti.solve(Y);
+    Eigen::MatrixXd Z = Y;
+    Z.bottomRows(Y.rows() - 1) -= Y.topRows(Y.rows() - 1);  // D̃
+    Eigen::MatrixXd W = Ti.solve(Z);
+    W.topRows(W.rows() - 1) -= W.bottomRows(W.rows() - 1).eval();  // D̃ᵀ
+    return W;
+  }
+
+  // A_MM into buf_ (lower triangle; the buffers are reused between evaluations, so one Problem
+  // serves one thread).
+  mutable Eigen::MatrixXd buf_, shifted_buf_;
+  void a_mm(const ToeplitzInverse& Ti) const {
+    if (!increments) return Ti.block_lower(missing, buf_);
+    Ti.block_lower(shifted, shifted_buf_);
+    const Eigen::MatrixXd& B = shifted_buf_;
+    const auto k = static_cast<Eigen::Index>(missing.size());
+    buf_.resize(k, k);
+    for (Eigen::Index b = 0; b < k; ++b) {
+      const Eigen::Index pb = at[static_cast<std::size_t>(b)];
+      for (Eigen::Index a = b; a < k; ++a) {  // a > b ⇒ pa > pb
+        const Eigen::Index pa = at[static_cast<std::size_t>(a)];
+        const double up =
+            pa > pb ? B(pa, pb + 1) : B(pb + 1, pa);  // (pa, pb + 1) in the lower part
+        buf_(a, b) = B(pa, pb) - up - B(pa + 1, pb) + B(pa + 1, pb + 1);
+      }
+    }
+  }
 
   Evaluation evaluate(const process::Model& m, bool profile_scale) const {
     Evaluation out;
-    const auto n = d->grid_mjd.size();
-    std::vector<double> g(n);
-    m.semivariogram(g);
-    double g0 = 0.0;
-    for (std::size_t c = 0; c < m.size(); ++c) g0 += m[c].autocovariance(0);
-    std::vector<double> t(n);
-    for (std::size_t h = 0; h < n; ++h) t[h] = g0 - g[h];
-    t[0] = g0;
-    const ToeplitzInverse Ti(t);
+    const ToeplitzInverse Ti(toeplitz_column(m));
     if (!Ti.ok()) return out;
-    const Eigen::MatrixXd W = Ti.solve(d->X);
-    const Eigen::VectorXd wy = Ti.solve(d->y);
+    const Eigen::MatrixXd W = apply(Ti, X);
+    const Eigen::VectorXd wy = apply(Ti, y);
     const auto k = static_cast<Eigen::Index>(missing.size());
-    Eigen::MatrixXd XSX = d->X.transpose() * W;
-    Eigen::VectorXd XSy = d->X.transpose() * wy;
-    double ySy = d->y.dot(wy), log_det = Ti.log_det();
+    Eigen::MatrixXd XSX = X.transpose() * W;
+    Eigen::VectorXd XSy = X.transpose() * wy;
+    double ySy = y.dot(wy), log_det = Ti.log_det();
     if (k > 0) {
-      const Eigen::MatrixXd CMM = Ti.block(missing);
       Eigen::MatrixXd WM(k, W.cols());
       Eigen::VectorXd wyM(k);
       for (Eigen::Index a = 0; a < k; ++a) {
@@ -65,20 +160,20 @@ struct Problem {
         WM.row(a) = W.row(ia);
         wyM(a) = wy(ia);
       }
-      const Eigen::LLT<Eigen::MatrixXd> llt(CMM);
+      a_mm(Ti);
+      const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(buf_);  // in place
       if (llt.info() != Eigen::Success) return out;
       const Eigen::MatrixXd iW = llt.solve(WM);
       const Eigen::VectorXd iy = llt.solve(wyM);
       XSX -= WM.transpose() * iW;
       XSy -= WM.transpose() * iy;
       ySy -= wyM.dot(iy);
-      log_det += 2.0 * Eigen::MatrixXd(llt.matrixL()).diagonal().array().log().sum();
+      log_det += 2.0 * llt.matrixLLT().diagonal().array().log().sum();
     }
     const Eigen::LDLT<Eigen::MatrixXd> gls(XSX);
     if (gls.info() != Eigen::Success) return out;
     out.beta = gls.solve(XSy);
     const double q = ySy - out.beta.dot(XSy);
-    const auto mo = static_cast<double>(d->n_observed);
     if (!(q > 0) || !std::isfinite(log_det)) return out;
     if (profile_scale) {
       out.scale = q / mo;
@@ -167,15 +262,17 @@ Minimum bfgs(const F& f, Eigen::VectorXd x, int max_iter) {
 
 }  // namespace
 
+double mle_m2ll(const Design& d, const process::Model& m) {
+  bool stationary = true;
+  for (std::size_t c = 0; c < m.size(); ++c) stationary &= m[c].stationary();
+  return Problem(d, !stationary).evaluate(m, false).m2ll;
+}
+
 MleFit fit_mle(const Design& d, const process::Model& start_model, double alpha) {
   MleFit out;
-  // regress() refuses non-stationary noise before the GMWMX start is fitted.
-  for (std::size_t c = 0; c < start_model.size(); ++c)
-    LATENT_ASSERT(start_model[c].stationary(), "fit_mle: non-stationary noise");
-  Problem pb;
-  pb.d = &d;
-  for (std::size_t i = 0; i < d.observed.size(); ++i)
-    if (!d.observed[i]) pb.missing.push_back(static_cast<Eigen::Index>(i));
+  bool stationary = true;
+  for (std::size_t c = 0; c < start_model.size(); ++c) stationary &= start_model[c].stationary();
+  const Problem pb(d, !stationary);
 
   // The first component's variance is the scale (profiled): it is held at 1 in u, the others are
   // ratios to it. Shape parameters start inside their domain (|κ|, |φ| ≤ 0.995).
@@ -243,6 +340,18 @@ MleFit fit_mle(const Design& d, const process::Model& start_model, double alpha)
   out.model = best;
   out.beta = ev.beta;
   out.beta_covariance = ev.beta_cov;
+  if (pb.increments) {  // the intercept's row and column are NaN: regress() fills them
+    const Eigen::Index p = d.X.cols(), ic = pb.intercept;
+    out.intercept_column = ic;
+    out.beta = Eigen::VectorXd::Constant(p, std::numeric_limits<double>::quiet_NaN());
+    out.beta_covariance = Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::quiet_NaN());
+    auto full = [ic](Eigen::Index c) { return c < ic ? c : c + 1; };
+    for (Eigen::Index a = 0; a + 1 < p; ++a) {
+      out.beta(full(a)) = ev.beta(a);
+      for (Eigen::Index b = 0; b + 1 < p; ++b)
+        out.beta_covariance(full(a), full(b)) = ev.beta_cov(a, b);
+    }
+  }
   out.m2ll = ev.m2ll;
   out.iterations = mn.iterations;
   out.evaluations = evaluations;
@@ -263,16 +372,26 @@ MleFit fit_mle(const Design& d, const process::Model& start_model, double alpha)
   const auto names = best.parameter_names();
   std::vector<Eigen::Index> hfree;
   std::string held;
+  // A component whose semivariogram is below 1e-6 of the total's at every lag has gone to zero:
+  // the likelihood is flat in its variance (and its shape), which is held at that bound.
+  const std::size_t n = d.grid_mjd.size();
+  std::vector<double> g_total(n), g_one(n);
+  best.semivariogram(g_total);
   for (std::size_t c = 0; c < best.size(); ++c) {
     const auto info = best[c].parameter_info();
     const auto off = static_cast<Eigen::Index>(best.parameter_offset(c));
+    best[c].semivariogram(g_one);
+    double share = 0.0;
+    for (std::size_t h = 1; h < n; ++h)
+      if (g_total[h] > 0) share = std::max(share, g_one[h] / g_total[h]);
+    const bool vanished = share < 1e-6;
     for (std::size_t i = 0; i < info.size(); ++i) {
       const Eigen::Index k = off + static_cast<Eigen::Index>(i);
       // |κ|, |φ| within 1e-7 of their bound; variances and rates are free at any magnitude.
       const bool bounded = info[i].domain == process::Domain::correlation ||
                            info[i].domain == process::Domain::unit ||
                            info[i].domain == process::Domain::matern_shape;
-      if (bounded && std::abs(ub(k)) > 9.0) {
+      if (vanished || (bounded && std::abs(ub(k)) > 9.0)) {
         held += (held.empty() ? "" : ", ") + names[static_cast<std::size_t>(k)];
       } else {
         hfree.push_back(k);

@@ -178,14 +178,7 @@ Result regress(const Design& d, const process::Model& noise_in, const Options& o
   res.timings.ols = seconds_since(t0);
 
   Eigen::MatrixXd cov = s2_white * A;
-  if (opt.method == Method::mle) {
-    for (std::size_t c = 0; c < noise_in.size(); ++c)
-      if (!noise_in[c].stationary())
-        throw InvalidArgument(fmt::format(
-            "--method mle needs stationary noise (its covariance is Toeplitz): {} is not; use "
-            "PL (kappa > -1) in place of FL, or --method gmwmx",
-            noise_in[c].code()));
-  }
+  Eigen::Index intercept_column = -1;  // MLE with non-stationary noise: estimated after the fit
   if (opt.method != Method::ols) {
     detail::NoiseFitInput in;
     in.design = &d;
@@ -214,6 +207,7 @@ Result regress(const Design& d, const process::Model& noise_in, const Options& o
       res.noise_parameters = mf.parameters;
       beta = mf.beta;
       cov = mf.beta_covariance;
+      intercept_column = mf.intercept_column;
       res.log_likelihood = -0.5 * mf.m2ll;
       res.likelihood_evaluations = mf.evaluations;
       // The residuals' expected WV under the likelihood's noise (the GMWMX's was its start).
@@ -231,7 +225,36 @@ Result regress(const Design& d, const process::Model& noise_in, const Options& o
     }
     const NoiseCovariance S = noise_covariance(res.noise, n);
     if (opt.method == Method::mle) {
-      // β and its covariance from the likelihood fit (above).
+      // β and its covariance from the likelihood fit (above). With non-stationary noise that was
+      // the contrasts' likelihood, without the intercept: its GLS estimate under the noise anchored
+      // at zero on the first grid day (Σ above), given the others. A GLS on a full set of contrasts
+      // is the full GLS without the intercept, so with u = Σ_o⁻¹1, a = 1ᵀu, b = X_rᵀu the
+      // information is [a bᵀ; b C] and β̂₀ = (uᵀy − bᵀβ̂_r)/a, Var β̂₀ = 1/a + bᵀV_r b/a²,
+      // Cov(β̂₀, β̂_r) = −V_r b/a.
+      if (intercept_column >= 0) {
+        const Eigen::Index ic = intercept_column;
+        bool ok = false;
+        const Eigen::VectorXd u =
+            solve_observed(S, mask, d.X.col(ic), 5000, 1e-10, res.cg_iterations, ok);
+        const double a = d.X.col(ic).dot(u);
+        Eigen::VectorXd b = d.X.transpose() * u;
+        b(ic) = 0.0;
+        Eigen::VectorXd br = beta;
+        br(ic) = 0.0;
+        Eigen::MatrixXd V = cov;
+        V.row(ic).setZero();
+        V.col(ic).setZero();
+        const Eigen::VectorXd Vb = V * b;
+        beta(ic) = (u.dot(d.y) - b.dot(br)) / a;
+        cov.col(ic) = -Vb / a;
+        cov.row(ic) = -Vb.transpose() / a;
+        cov(ic, ic) = 1.0 / a + b.dot(Vb) / (a * a);
+        if (!ok && res.status == Status::ok) {
+          res.status = Status::not_converged;
+          res.message =
+              "the intercept's GLS solve did not converge in 5000 conjugate-gradient iterations";
+        }
+      }
     } else if (opt.method == Method::gmwmx) {
       const Eigen::MatrixXd XtSX = d.X.transpose() * S.apply(d.X);
       cov = A * XtSX * A;

@@ -13,20 +13,28 @@ ToeplitzInverse::ToeplitzInverse(std::span<const double> t) : n_(t.size()) {
     return;
   }
   // Durbin: φ^{(k)} solves the order-k Yule–Walker equations; v_k its prediction-error variance.
-  std::vector<double> phi(n_, 0.0), prev(n_, 0.0);
+  std::vector<double> phi(n_, 0.0), tmp(n_, 0.0);
   double v = t[0];
   log_det_ = std::log(v);
   for (std::size_t k = 1; k < n_; ++k) {
-    double acc = t[k];
-    for (std::size_t j = 1; j < k; ++j) acc -= phi[j] * t[k - j];
+    // Σ_{j=1}^{k−1} φ_j t_{k−j}: Eigen's vectorised dot (several partial sums) of φ with t
+    // reversed.
+    const auto km = static_cast<Eigen::Index>(k) - 1;
+    const double acc =
+        t[k] - (km > 0 ? Eigen::Map<const Eigen::VectorXd>(phi.data() + 1, km)
+                             .dot(Eigen::Map<const Eigen::VectorXd>(t.data() + 1, km).reverse())
+                       : 0.0);
     const double r = acc / v;  // reflection coefficient
     if (!(std::abs(r) < 1.0) || !std::isfinite(r)) {
       ok_ = false;
       return;
     }
-    prev = phi;
     phi[k] = r;
-    for (std::size_t j = 1; j < k; ++j) phi[j] = prev[j] - r * prev[k - j];
+    if (km > 0) {  // φ_j ← φ_j − r φ_{k−j}, j < k (vectorised, through a reversed copy)
+      Eigen::Map<Eigen::VectorXd> head(phi.data() + 1, km), rev(tmp.data(), km);
+      rev = head.reverse();
+      head -= r * rev;
+    }
     v *= (1.0 - r * r);
     if (!(v > 0.0)) {
       ok_ = false;
@@ -46,27 +54,34 @@ ToeplitzInverse::ToeplitzInverse(std::span<const double> t) : n_(t.size()) {
 }
 
 Eigen::MatrixXd ToeplitzInverse::block(const std::vector<Eigen::Index>& idx) const {
-  const auto k = static_cast<Eigen::Index>(idx.size());
-  Eigen::MatrixXd out(k, k);
-  // Pairs (r ≤ c) by difference d = idx[c] − idx[r]; within a bucket in increasing idx[r].
-  std::vector<std::vector<std::pair<Eigen::Index, Eigen::Index>>> by_d(n_);
-  for (Eigen::Index r = 0; r < k; ++r)
-    for (Eigen::Index c = r; c < k; ++c)
-      by_d[static_cast<std::size_t>(idx[static_cast<std::size_t>(c)] -
-                                    idx[static_cast<std::size_t>(r)])]
-          .push_back({r, c});
-  for (std::size_t d = 0; d < n_; ++d) {
-    const auto& pairs = by_d[d];
-    if (pairs.empty()) continue;
-    double sum = 0.0;
-    std::size_t l = 0;
-    for (const auto& [r, c] : pairs) {
-      const auto i = static_cast<std::size_t>(idx[static_cast<std::size_t>(r)]);
-      for (; l <= i; ++l) sum += a_[l] * a_[l + d] - b_[l] * b_[l + d];
-      out(r, c) = out(c, r) = sum / v_;
-    }
-  }
+  Eigen::MatrixXd out;
+  block_lower(idx, out);
+  out.triangularView<Eigen::StrictlyUpper>() = out.transpose();
   return out;
+}
+
+void ToeplitzInverse::block_lower(const std::vector<Eigen::Index>& idx,
+                                  Eigen::MatrixXd& out) const {
+  const auto k = static_cast<Eigen::Index>(idx.size());
+  out.resize(k, k);
+  // S[d] = Σ_{l ≤ i} (a_l a_{l+d} − b_l b_{l+d}) for every difference d, advanced row by row (idx
+  // increasing): (T⁻¹)_{i, i+d} = S[d] / v. Each l is added once: O(n²/2) multiply-adds in
+  // contiguous runs, one buffer of n; column r of `out` is written from row r down (contiguous).
+  std::vector<double> S(n_, 0.0);
+  std::size_t l = 0;
+  for (Eigen::Index r = 0; r < k; ++r) {
+    const auto i = static_cast<std::size_t>(idx[static_cast<std::size_t>(r)]);
+    for (; l <= i; ++l) {
+      const double al = a_[l], bl = b_[l];
+      const double* ap = a_.data() + l;
+      const double* bp = b_.data() + l;
+      const std::size_t m = n_ - l;
+      for (std::size_t d = 0; d < m; ++d) S[d] += al * ap[d] - bl * bp[d];
+    }
+    double* col = out.col(r).data();
+    for (Eigen::Index c = r; c < k; ++c)
+      col[c] = S[static_cast<std::size_t>(idx[static_cast<std::size_t>(c)]) - i] / v_;
+  }
 }
 
 Eigen::VectorXd ToeplitzInverse::lower(const std::vector<std::complex<double>>& kernel,

@@ -23,9 +23,12 @@ class ToeplitzInverse {
   Eigen::VectorXd solve(const Eigen::VectorXd& y) const;  // T⁻¹ y
   Eigen::MatrixXd solve(const Eigen::MatrixXd& Y) const;
   // (T⁻¹)_{idx, idx} for strictly increasing indices, from the Gohberg–Semencul sums along each
-  // diagonal: (T⁻¹)_{i, i+d} = (1/v) Σ_{l=0}^{i} (a_l a_{l+d} − b_l b_{l+d}). O(n · #differences)
-  // ≤ O(n²) time and O(|idx|²) memory, instead of |idx| products.
+  // diagonal: (T⁻¹)_{i, i+d} = (1/v) Σ_{l=0}^{i} (a_l a_{l+d} − b_l b_{l+d}), accumulated for all d
+  // at once as i grows: O(n · max idx) ≤ O(n²) time, O(n + |idx|²) memory, instead of |idx|
+  // products.
   Eigen::MatrixXd block(const std::vector<Eigen::Index>& idx) const;
+  // The same, only its lower triangle written, into `out` (resized; its memory reused).
+  void block_lower(const std::vector<Eigen::Index>& idx, Eigen::MatrixXd& out) const;
 
  private:
   Eigen::VectorXd lower(const std::vector<std::complex<double>>& kernel,

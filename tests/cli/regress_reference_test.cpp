@@ -61,8 +61,10 @@ TEST(RegressReference, DobsMleAgreesWithHectorToItsPrintedPrecision) {
   // Hector's MLE (../shared/data/README.md): trend 8.451006e-06 m/day, WN σ² 7.779727e-07, PL σ²
   // 2.700504e-07, d 0.485497, printed to 7 significant digits (d to 6 decimals). Ours agrees to
   // 6 digits (measured: 8.4509955e-06, 7.779686e-07, 2.700488e-07, 0.4854966): relative
-  // differences of 1.2e-6, 5e-6, 6e-6 and 1e-6, the size of two optimisers' stopping tolerances on
-  // a likelihood this flat in κ. Bounds: 3e-6 relative for the trend, 1.5e-5 for the variances.
+  // differences of 1.2e-6, 5e-6, 6e-6 and 1e-6. On our likelihood Hector's point is 8.6e-8 below
+  // our maximum in −2 log L (RegressMleReference.DobsHectorPointIsOnTheSameFlatMaximum): the same
+  // flat top, where two optimisers stopped. Bounds: 3e-6 relative for the trend, 1.5e-5 for the
+  // variances.
   EXPECT_NEAR(named(j["coefficients"], "trend")["value"].get<double>(), 8.451006e-06,
               3e-6 * 8.451006e-06);
   EXPECT_NEAR(named(j["noise"], "WN.sigma2")["value"].get<double>(), 7.779727e-07,

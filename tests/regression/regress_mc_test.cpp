@@ -13,12 +13,15 @@
 // the gaps come from Rng::derive(kGapSeed, 0, r), a different master seed, so they are independent
 // of the noise and of the thread count. The same noise series serves both missing shares (paired).
 // Each series is fitted by build_design + regress with Method::gmwmx, Method::gmwmx2 and
-// Method::ols (the same design); per method we record the trend, its se and whether the two-sided
-// 95 % interval covers the truth.
+// Method::ols (the same design), and the first R_mle replicates also with Method::mle (the exact
+// likelihood; of the contrasts for WN+FL); per method we record the trend, its se and whether the
+// two-sided 95 % interval covers the truth.
 //
-// R replicates per noise truth: LATENT_GMWMX_MC_R (default kDefaultR = 60: both tests take 84–107 s
-// wall under `ctest -j2` on the 2 cores; scripts/gmwmx_study.sh runs R = 500 for
-// docs/validation.md). Set LATENT_GMWMX_MC_TABLE=<prefix> to also write the markdown table
+// R replicates per noise truth: LATENT_GMWMX_MC_R (default kDefaultR = 60), of which the first
+// R_mle = LATENT_GMWMX_MC_MLE_R (default kDefaultMleR = 10, at most R) are also fitted by the MLE
+// (≈ 2 s per series without gaps, 8 s with 20 % missing: the MLE is what costs). Both tests take
+// about 3 min wall under `ctest -j2` on the 2 cores; scripts/gmwmx_study.sh runs the study for
+// docs/validation.md. Set LATENT_GMWMX_MC_TABLE=<prefix> to also write the markdown table
 // (<prefix>.<truth>.md).
 //
 // Assertions (per noise truth and missing share):
@@ -30,6 +33,8 @@
 //     accepted unless P(X ≤ k) < α'/2 or P(X ≥ k) < α'/2 (testing::binomial_band). At R = 60
 //     that is 50..60, at R = 100 87..100, at R = 500 458..489 (coverage [0.916, 0.978]).
 //     A replicate whose fit failed (below) counts as not covering.
+//     The MLE's coverage is a second family of 4 checks (2 truths × 2 shares) over its R_mle
+//     replicates, each at 0.01/4 two-sided (R_mle = 10: 7..10, 200: 180..198, 500: 459..488).
 //  2. OLS's white-noise interval under-covers: its count lies below the band's lower end, i.e. the
 //     same check rejects the naive method — the test can fail, and the white-noise standard errors
 //     are shown to be too small under coloured noise.
@@ -63,6 +68,7 @@ namespace latent::regression {
 namespace {
 
 constexpr int kDefaultR = 60;
+constexpr int kDefaultMleR = 10;
 constexpr int kDays = 7305;  // 20 years
 constexpr double kT0 = 51544.0;
 constexpr double kYear = 365.25;
@@ -75,14 +81,22 @@ constexpr std::uint64_t kNoiseSeed = 14'000'000, kGapSeed = 14'900'000;
 constexpr double kMaxFailureShare = 0.01;
 constexpr int kChecks = 8;  // coverage checks of GMWMX and GMWMX-2 in this file (header, 1)
 constexpr double kTail = 0.01 / kChecks / 2;
+constexpr int kMleChecks = 4;
+constexpr double kMleTail = 0.01 / kMleChecks / 2;
 
-constexpr Method kMethods[] = {Method::gmwmx, Method::gmwmx2, Method::ols};
-constexpr int kNMethods = 3;
+constexpr Method kMethods[] = {Method::gmwmx, Method::gmwmx2, Method::ols, Method::mle};
+constexpr int kNMethods = 4;
+constexpr int kMle = 3;  // index of Method::mle
 constexpr double kMissingShares[] = {0.0, 0.2};
 
 int replicates() {
   if (const char* e = std::getenv("LATENT_GMWMX_MC_R")) return std::max(10, std::atoi(e));
   return kDefaultR;
+}
+int mle_replicates() {
+  int r = kDefaultMleR;
+  if (const char* e = std::getenv("LATENT_GMWMX_MC_MLE_R")) r = std::max(10, std::atoi(e));
+  return std::min(r, replicates());
 }
 
 struct Truth {
@@ -130,7 +144,7 @@ struct Replicate {
 };
 
 Replicate run_replicate(const std::vector<double>& noise, const std::vector<unsigned char>& obs,
-                        const process::Model& fit_model) {
+                        const process::Model& fit_model, bool with_mle) {
   std::vector<double> t, y;
   for (int k = 0; k < kDays; ++k) {
     if (!obs[static_cast<std::size_t>(k)]) continue;
@@ -146,6 +160,7 @@ Replicate run_replicate(const std::vector<double>& noise, const std::vector<unsi
   rep.missing = d.missing_fraction();
   for (int m = 0; m < kNMethods; ++m) {
     Fit& f = rep.fit[m];
+    if (m == kMle && !with_mle) continue;
     Options o;
     o.method = kMethods[m];
     try {
@@ -166,19 +181,19 @@ Replicate run_replicate(const std::vector<double>& noise, const std::vector<unsi
   return rep;
 }
 
-struct Summary {  // one (truth, share, method) cell, in mm/yr
+struct Summary {  // one (truth, share, method) cell over its R replicates, in mm/yr
   int R = 0, used = 0, covered = 0, failed = 0;
   double bias = NAN, rmse = NAN, sd = NAN, mean_se = NAN, median_seconds = NAN;
   std::map<Status, int> statuses;
 };
 
-Summary summarise(const std::vector<Replicate>& reps, int m) {
+Summary summarise(const std::vector<Replicate>& reps, int m, int R) {
   constexpr double kToMmYr = 1e3 * kYear;
   Summary s;
-  s.R = static_cast<int>(reps.size());
+  s.R = R;
   std::vector<double> err, se, secs;
-  for (const auto& rep : reps) {
-    const Fit& f = rep.fit[m];
+  for (int r = 0; r < R; ++r) {
+    const Fit& f = reps[static_cast<std::size_t>(r)].fit[m];
     if (std::isfinite(f.seconds)) {
       ++s.statuses[f.status];
       secs.push_back(f.seconds);
@@ -229,9 +244,9 @@ std::string status_text(const Summary& s) {
 }
 
 void run_truth(const Truth& truth, int ti) {
-  const int R = replicates();
+  const int R = replicates(), R_mle = mle_replicates();
   const auto [lo, hi] = latent::testing::binomial_band(R, 0.95, kTail);
-  const int max_failed = static_cast<int>(std::ceil(kMaxFailureShare * R));
+  const auto [mlo, mhi] = latent::testing::binomial_band(R_mle, 0.95, kMleTail);
   const auto sim = process::Model::parse(truth.simulate);
   const auto fit_model = process::Model::parse(truth.fit);
 
@@ -244,7 +259,7 @@ void run_truth(const Truth& truth, int ti) {
                  noise);
     for (std::size_t s = 0; s < std::size(kMissingShares); ++s)
       reps[s][static_cast<std::size_t>(r)] =
-          run_replicate(noise, markov_mask(r, kMissingShares[s]), fit_model);
+          run_replicate(noise, markov_mask(r, kMissingShares[s]), fit_model, r < R_mle);
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -254,24 +269,28 @@ void run_truth(const Truth& truth, int ti) {
         << "`), R = " << R << " replicates per missing share; exact binomial band for 95 % "
         << "coverage " << lo << ".." << hi << " of " << R << " ([" << num(double(lo) / R) << ", "
         << num(double(hi) / R) << "]), two-sided, Bonferroni over " << kChecks
-        << " checks; trend truth " << kTrendMmYr << " mm/yr; " << num(wall, 3) << " s wall\n\n"
-        << "| missing | method | bias [mm/yr] | RMSE [mm/yr] | mean se [mm/yr] | sd [mm/yr] | "
+        << " checks; the MLE on the first " << R_mle << " of them, band " << mlo << ".." << mhi
+        << " (Bonferroni over " << kMleChecks << "); trend truth " << kTrendMmYr << " mm/yr; "
+        << num(wall, 3) << " s wall\n\n"
+        << "| missing | method | R | bias [mm/yr] | RMSE [mm/yr] | mean se [mm/yr] | sd [mm/yr] | "
            "se/sd | coverage 95 % | in band | failed | statuses | median s/fit |\n"
-        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::vector<Summary>> sums(std::size(kMissingShares));
   for (std::size_t s = 0; s < std::size(kMissingShares); ++s) {
     double miss = 0;
     for (const auto& rep : reps[s]) miss += rep.missing;
     miss /= R;
     for (int m = 0; m < kNMethods; ++m) {
-      const Summary sm = summarise(reps[s], m);
+      const int Rm = m == kMle ? R_mle : R;
+      const Summary sm = summarise(reps[s], m, Rm);
       sums[s].push_back(sm);
-      const bool in = sm.covered >= lo && sm.covered <= hi;
-      table << "| " << num(100 * miss, 3) << " % | " << to_string(kMethods[m]) << " | "
-            << num(sm.bias) << " | " << num(sm.rmse) << " | " << num(sm.mean_se) << " | "
+      const int blo = m == kMle ? mlo : lo, bhi = m == kMle ? mhi : hi;
+      const bool in = sm.covered >= blo && sm.covered <= bhi;
+      table << "| " << num(100 * miss, 3) << " % | " << to_string(kMethods[m]) << " | " << Rm
+            << " | " << num(sm.bias) << " | " << num(sm.rmse) << " | " << num(sm.mean_se) << " | "
             << num(sm.sd) << " | " << num(sm.mean_se / sm.sd) << " | "
-            << num(double(sm.covered) / R) << " (" << sm.covered << "/" << R << ") | "
-            << (in ? "yes" : (sm.covered < lo ? "below" : "above")) << " | " << sm.failed << " | "
+            << num(double(sm.covered) / Rm) << " (" << sm.covered << "/" << Rm << ") | "
+            << (in ? "yes" : (sm.covered < blo ? "below" : "above")) << " | " << sm.failed << " | "
             << status_text(sm) << " | " << num(sm.median_seconds, 2) << " |\n";
     }
   }
@@ -285,8 +304,12 @@ void run_truth(const Truth& truth, int ti) {
         std::string(truth.label) + ", missing " + num(100 * kMissingShares[s]) + " %";
     for (int m = 0; m < kNMethods; ++m) {
       const Summary& sm = sums[s][static_cast<std::size_t>(m)];
+      const int max_failed = static_cast<int>(std::ceil(kMaxFailureShare * sm.R));
       EXPECT_LE(sm.failed, max_failed) << cell << ", " << to_string(kMethods[m]);
     }
+    const Summary& ml = sums[s][kMle];  // the likelihood baseline: calibrated too
+    EXPECT_GE(ml.covered, mlo) << cell << ", mle";
+    EXPECT_LE(ml.covered, mhi) << cell << ", mle";
     for (int m : {0, 1}) {  // GMWMX, GMWMX-2: calibrated
       const Summary& sm = sums[s][static_cast<std::size_t>(m)];
       EXPECT_GE(sm.covered, lo) << cell << ", " << to_string(kMethods[m]);

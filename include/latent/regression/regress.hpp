@@ -10,10 +10,11 @@
 //                    (Σ̂ on the observed days; preconditioned conjugate gradients, FFT products).
 //   Method::ols    — OLS with the white-noise standard errors s²(XᵀX)⁻¹, for comparison only: under
 //                    coloured noise they are several times too small.
-//   Method::mle    — the exact Gaussian likelihood of the observed days (stationary noise only), β
-//   by
-//                    GLS, started from the GMWMX estimate: the baseline. One evaluation costs
-//                    O(n² + p n log n + k³) for n grid days with k missing (mle.cpp).
+//   Method::mle    — the exact Gaussian likelihood of the observed days, β by GLS, started from
+//                    the GMWMX estimate: the baseline. With a non-stationary component (RW, FL) it
+//                    is the likelihood of the contrasts y_i − y_0 (the intercept then by GLS given
+//                    the others). One evaluation costs O(n² + p n log n + k³) for n grid days with
+//                    k missing (mle.cpp).
 //
 // Noise parameters are per sample of the grid (per day for daily series; MATHS §1), in the series'
 // unit. The noise may hold non-stationary components with stationary increments (RW, FL): the
