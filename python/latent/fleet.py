@@ -1,9 +1,11 @@
-"""Fleets of recordings on Dask: one GMWM fit (or model selection) per file and column.
+"""Fleets on Dask: one GMWM fit (or model selection) per file and column of IMU recordings, or one
+trajectory + noise regression per GNSS station file.
 
     import latent.fleet
     table = latent.fleet.calibrate(paths, rate=100, model="WN+RW+GM")   # a LocalCluster
     table = latent.fleet.calibrate(paths, 100, "WN+RW+GM", client="tcp://scheduler:8786")
     table = latent.fleet.calibrate(paths, 100, "WN+RW+GM", client="serial")   # no Dask
+    velocities = latent.fleet.regress(stations, "WN+PL", component="up")     # a GNSS network
 
 Each file is one task: the worker reads it (arrays travel as file paths, never as pickles), fits
 every selected column and returns one row per column. A file that cannot be read gives one row
@@ -25,7 +27,7 @@ from typing import Any, Dict, Iterable, List, Optional
 
 import latent
 
-__all__ = ["WORKER_ENV", "calibrate", "calibrate_file"]
+__all__ = ["WORKER_ENV", "calibrate", "calibrate_file", "regress", "regress_file"]
 
 #: The environment of the LocalCluster's worker processes: one OpenMP thread each (a worker is one
 #: core; the library's parallel loops would otherwise oversubscribe the machine).
@@ -85,7 +87,8 @@ def calibrate_file(path: str, rate: Optional[float], model: str, select: bool = 
     return rows
 
 
-def _table(rows: List[Dict[str, Any]], as_dataframe: Optional[bool]) -> Any:
+def _table(rows: List[Dict[str, Any]], as_dataframe: Optional[bool],
+           fields: Iterable[str] = ROW_FIELDS) -> Any:
     if as_dataframe is False:
         return rows
     try:
@@ -94,7 +97,7 @@ def _table(rows: List[Dict[str, Any]], as_dataframe: Optional[bool]) -> Any:
         if as_dataframe:
             raise
         return rows
-    keys: List[str] = list(ROW_FIELDS)
+    keys: List[str] = list(fields)
     for r in rows:
         for k in r:
             if k not in keys:
@@ -124,6 +127,20 @@ def calibrate(paths: Iterable[Any], rate: Optional[float] = None, model: str = "
     """
     paths = [str(p) for p in paths]
     args = (rate, model, bool(select), read_options, fit_options)
+    method = "select" if select else "fit"
+
+    def lost(path: str, e: BaseException) -> List[Dict[str, Any]]:
+        return [dict({k: None for k in ROW_FIELDS}, file=path, method=method, status="error",
+                     error=_error_text(e))]
+
+    rows = _run(paths, calibrate_file, args, lost, client, n_workers, progress)
+    return _table(rows, as_dataframe)
+
+
+def _run(paths: List[str], task: Any, args: tuple, lost: Any, client: Any,
+         n_workers: Optional[int], progress: bool) -> List[Dict[str, Any]]:
+    """task(path, *args) for every path, serially or as one Dask task each; the rows in the order
+    of paths. lost(path, exception) gives the rows of a task the cluster lost."""
     results: List[Optional[List[Dict[str, Any]]]] = [None] * len(paths)
 
     def report(done: int) -> None:
@@ -132,9 +149,9 @@ def calibrate(paths: Iterable[Any], rate: Optional[float] = None, model: str = "
 
     if client == "serial":
         for i, p in enumerate(paths):
-            results[i] = calibrate_file(p, *args)
+            results[i] = task(p, *args)
             report(i + 1)
-        return _table([r for rs in results for r in rs], as_dataframe)
+        return [r for rs in results for r in rs]
 
     from dask.distributed import Client, LocalCluster, as_completed
 
@@ -148,7 +165,7 @@ def calibrate(paths: Iterable[Any], rate: Optional[float] = None, model: str = "
     elif isinstance(client, str):
         client = own_client = Client(client)
     try:
-        futures = [client.submit(calibrate_file, p, *args, key=f"latent-fleet-{i}-{p}", pure=False)
+        futures = [client.submit(task, p, *args, key=f"latent-fleet-{i}-{p}", pure=False)
                    for i, p in enumerate(paths)]
         index = {f.key: i for i, f in enumerate(futures)}
         done = 0
@@ -157,9 +174,7 @@ def calibrate(paths: Iterable[Any], rate: Optional[float] = None, model: str = "
             try:
                 results[i] = fut.result()
             except Exception as e:  # noqa: BLE001 - a worker lost, a task killed, ...
-                results[i] = [dict({k: None for k in ROW_FIELDS}, file=paths[i],
-                                   method="select" if select else "fit", status="error",
-                                   error=_error_text(e))]
+                results[i] = lost(paths[i], e)
             done += 1
             report(done)
     finally:
@@ -167,4 +182,58 @@ def calibrate(paths: Iterable[Any], rate: Optional[float] = None, model: str = "
             own_client.close()
         if own_cluster is not None:
             own_cluster.close()
-    return _table([r for rs in results for r in rs], as_dataframe)
+    return [r for rs in results for r in rs]
+
+
+# Columns every regression row has, before the estimates'.
+REGRESS_FIELDS = ("file", "station", "component", "method", "model", "noise_model", "status",
+                  "message", "error", "n_observed", "missing_fraction", "seconds")
+
+
+def regress_file(path: str, model: str, method: str,
+                 options: Optional[Dict[str, Any]] = None) -> List[Dict[str, Any]]:
+    """The row of one station file (what every task of regress runs)."""
+    t0 = time.perf_counter()
+    row: Dict[str, Any] = {k: None for k in REGRESS_FIELDS}
+    row.update(file=str(path), method=method, model=str(model))
+    try:
+        r = latent.regress(path, model, method, **(options or {}))
+        row.update(station=r.station, component=r.component, noise_model=r.noise_model,
+                   status=r.status, message=r.message, n_observed=r.n_observed,
+                   missing_fraction=r.missing_fraction)
+        for table in (r.coefficients, r.derived, r.noise):
+            for e in table:
+                row[e["name"]] = e["value"]
+                for k in ("se", "lo", "hi", "unit"):
+                    row[f"{e['name']}.{k}"] = e[k]
+    except Exception as e:  # noqa: BLE001 - reported in the row, never raised
+        result = getattr(e, "result", None)
+        row.update(status=getattr(result, "status", "error"), error=_error_text(e))
+    row["seconds"] = time.perf_counter() - t0
+    return [row]
+
+
+def regress(paths: Iterable[Any], model: str = "WN+PL", method: str = "gmwmx", *,
+            client: Any = None, n_workers: Optional[int] = None, progress: bool = False,
+            as_dataframe: Optional[bool] = None, **options: Any) -> Any:
+    """latent.regress on every station file (a GNSS network), one Dask task per file.
+
+    paths: .mom, .tenv3, .pos or CSV files (one station component each; component="up" etc. for
+        .tenv3/.pos). model, method: as latent.regress ("WN+PL", "gmwmx"); options: its keywords
+        (component, seasonal, steps, steps_file, postseismic, per, levels, confidence, ...).
+    client, n_workers, progress, as_dataframe: as calibrate.
+    Returns one row per file: file, station, component, method, model, noise_model (fitted),
+    status, message, error (None, or the exception's type and message: a file that cannot be read
+    or fitted is a row, never an exception), n_observed, missing_fraction, seconds, then every
+    coefficient, derived quantity and noise parameter as name (value), name.se, name.lo, name.hi
+    and name.unit: the numbers of `latent regress FILES... -o velocities.csv`.
+    """
+    paths = [str(p) for p in paths]
+    args = (model, method, options)
+
+    def lost(path: str, e: BaseException) -> List[Dict[str, Any]]:
+        return [dict({k: None for k in REGRESS_FIELDS}, file=path, method=method,
+                     model=str(model), status="error", error=_error_text(e))]
+
+    rows = _run(paths, regress_file, args, lost, client, n_workers, progress)
+    return _table(rows, as_dataframe, REGRESS_FIELDS)

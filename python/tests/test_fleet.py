@@ -3,6 +3,7 @@
 the serial path."""
 
 import gzip
+import math
 
 import numpy as np
 import pytest
@@ -132,3 +133,55 @@ def test_default_cluster_and_select(fleet_files):
     _same_table(serial, table)
     assert list(table["method"]) == ["select"] * 3
     assert table["status"].tolist()[2] == "error"
+
+
+@pytest.fixture(scope="module")
+def stations(tmp_path_factory):
+    """Six .mom stations (WN + AR1 noise, gaps, a header offset) and one corrupt file."""
+    from test_regression import write_mom
+
+    d = tmp_path_factory.mktemp("network")
+    paths = []
+    for i in range(6):
+        p = d / f"ST{i:02d}.mom"
+        write_mom(p, days=1500, seed=40 + i, gap=5 + i)
+        paths.append(p)
+    bad = d / "BAD.mom"
+    bad.write_text("# sampling period 1.0\n55000.5 0.001\n55001.5 abc\n")
+    paths.insert(3, bad)
+    return paths
+
+
+def test_fleet_regress_is_the_clis_network_csv(stations, cli, tmp_path):
+    """The network on a 2-process LocalCluster: the serial table, and every estimate the CLI's
+    `latent regress FILES... -o velocities.csv` gives for the same files (bit for bit)."""
+    import csv
+
+    distributed = pytest.importorskip("dask.distributed")
+    serial = latent.fleet.regress(stations, "WN+AR1", client="serial", seasonal=2)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        table = latent.fleet.regress(stations, "WN+AR1", client=client, seasonal=2)
+    _same_table(serial, table)
+    assert table["file"].tolist() == [str(p) for p in stations]
+    bad = table[table["status"] == "error"]
+    assert bad["file"].tolist() == [str(stations[3])]
+    assert "abc" in bad["error"].iloc[0]
+    good = [p for p in stations if p.name != "BAD.mom"]
+    out = tmp_path / "velocities.csv"
+    run_cli(cli, "regress", *good, "--model", "WN+AR1", "--seasonal", "2", "-o", out, "-q")
+    rows = list(csv.DictReader(out.open()))
+    assert len({r["file"] for r in rows}) == len(good)
+    for r in rows:
+        mine = table[table["file"] == r["file"]].iloc[0]
+        assert mine["status"] in ("ok", "at_bound") and mine["station"] == r["station"]
+        for k, col in (("value", r["name"]), ("se", r["name"] + ".se"), ("lo", r["name"] + ".lo"),
+                       ("hi", r["name"] + ".hi")):
+            want = float(r[k]) if r[k] not in ("", "nan") else math.nan
+            got = float(mine[col])
+            assert got == want or (got != got and want != want), (r["file"], col, got, want)
+        assert mine[r["name"] + ".unit"] == r["unit"]
+    # Trends are real: 3 mm/yr within 4 standard errors at every station.
+    ok = table[table["status"] != "error"]
+    assert (abs(ok["trend"] - 3e-3) < 4 * ok["trend.se"]).all()
