@@ -19,7 +19,7 @@ set_target_properties(latent_python_ext PROPERTIES
   OUTPUT_NAME _latent
   LIBRARY_OUTPUT_DIRECTORY ${LATENT_PYTHON_PACKAGE_DIR})
 target_link_libraries(latent_python_ext PRIVATE latent::core latent::process latent::variance
-  latent::gmwm latent::statespace latent::nav latent::regression fmt::fmt)
+  latent::gmwm latent::statespace latent::nav latent::calibrate latent::regression fmt::fmt)
 latent_set_warnings(latent_python_ext)
 
 # The pure-Python files next to the extension, copied at build time (an edit needs a build, not a

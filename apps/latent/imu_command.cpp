@@ -32,55 +32,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The recording's gyro and accelerometer axes: the named columns, or those detected by name.
-std::vector<calibrate::ImuAxis> choose_axes(const ImuArgs& a,
-                                            const std::vector<std::string>& names) {
-  if (a.gyro_columns.empty() && a.accel_columns.empty()) return calibrate::detect_imu_axes(names);
-  std::vector<calibrate::ImuAxis> axes;
-  auto add = [&](const std::string& list, Sensor s, const char* flag) {
-    const auto cols = split_list(list);
-    if (cols.size() > 3)
-      throw UsageError(fmt::format("{} {}: {} columns, expected at most three (x, y, z)", flag,
-                                   list, cols.size()));
-    for (std::size_t k = 0; k < cols.size(); ++k) {
-      std::size_t i = 0;
-      while (i < names.size() && names[i] != cols[k]) ++i;
-      if (i == names.size())
-        throw InvalidArgument(fmt::format("{}: no column '{}' in the file (columns: {})", flag,
-                                          cols[k], fmt::join(names, ", ")));
-      axes.push_back({s, static_cast<char>('x' + k), i});
-    }
-  };
-  add(a.gyro_columns, Sensor::gyro, "--gyro-columns");
-  add(a.accel_columns, Sensor::accel, "--accel-columns");
-  return axes;
-}
-
-// The samples of one axis in SI, with the unit given on the command line or in the header.
-calibrate::AxisInput si_axis(const Series& s, const calibrate::ImuAxis& ax, const ImuArgs& a,
-                             const std::string& path) {
-  const bool gyro = ax.sensor == Sensor::gyro;
-  const std::string& given = gyro ? a.gyro_unit : a.accel_unit;
-  const std::string unit = given.empty() ? s.unit : given;
-  if (unit.empty())
-    throw InvalidArgument(
-        fmt::format("{}: column '{}' has no unit in its header; give {} (e.g. {})", path, s.name,
-                    gyro ? "--gyro-unit" : "--accel-unit", gyro ? "deg/s or rad/s" : "g or m/s^2"));
-  double k = 0.0;
-  try {
-    k = calibrate::si_factor(unit, ax.sensor);
-  } catch (const InvalidArgument& e) {
-    throw InvalidArgument(fmt::format("{}: column '{}': {}", path, s.name, e.what()));
-  }
-  calibrate::AxisInput in;
-  in.sensor = ax.sensor;
-  in.axis = ax.axis;
-  in.series.name = s.name;
-  in.series.rate_hz = s.rate_hz;
-  in.series.unit = std::string(calibrate::si_unit(ax.sensor));
-  in.series.samples.resize(s.samples.size());
-  for (std::size_t i = 0; i < s.samples.size(); ++i) in.series.samples[i] = s.samples[i] * k;
-  return in;
+calibrate::ImuColumnOptions column_options(const ImuArgs& a) {
+  calibrate::ImuColumnOptions o;
+  if (!a.gyro_columns.empty()) o.gyro_columns = split_list(a.gyro_columns);
+  if (!a.accel_columns.empty()) o.accel_columns = split_list(a.accel_columns);
+  for (const auto* cols : {&o.gyro_columns, &o.accel_columns})
+    if (cols->size() > 3)  // a usage error here (exit 1); the library's check is exit 2
+      throw UsageError(fmt::format("{} {}: {} columns, expected at most three (x, y, z)",
+                                   cols == &o.gyro_columns ? "--gyro-columns" : "--accel-columns",
+                                   cols == &o.gyro_columns ? a.gyro_columns : a.accel_columns,
+                                   cols->size()));
+  o.gyro_unit = a.gyro_unit;
+  o.accel_unit = a.accel_unit;
+  return o;
 }
 
 void run(InputArgs in, ImuArgs a) {
@@ -117,9 +81,10 @@ void run(InputArgs in, ImuArgs a) {
   if (file.bag && !a.rostopic_given) a.rostopic = file.bag->topic;  // Kalibr's imu.yaml
   std::vector<std::string> names;
   for (const auto& s : file.series) names.push_back(s.name);
+  const calibrate::ImuColumnOptions co = column_options(a);
   std::vector<calibrate::ImuAxis> axes;
   try {
-    axes = choose_axes(a, names);
+    axes = calibrate::choose_imu_axes(names, co);
   } catch (const InvalidArgument& e) {
     throw InvalidArgument(in.path + ": " + e.what());
   }
@@ -127,7 +92,7 @@ void run(InputArgs in, ImuArgs a) {
   opt.select = so;
   std::vector<calibrate::AxisInput> inputs_si;
   for (const auto& ax : axes) {
-    inputs_si.push_back(si_axis(file.series[ax.column], ax, a, in.path));
+    inputs_si.push_back(calibrate::si_axis_input(file.series[ax.column], ax, co, in.path));
     opt.maximal_per_axis.push_back(parse_model_arg(a.model, inputs_si.back().series.name));
   }
   check_outputs(inputs_si);

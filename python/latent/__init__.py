@@ -30,6 +30,7 @@ __all__ = [
     "FitResult",
     "GnssFixes",
     "GnssSeries",
+    "ImuCalibration",
     "ImuSamples",
     "KalmanResult",
     "LikelihoodFitResult",
@@ -46,6 +47,7 @@ __all__ = [
     "fit",
     "fit_pooled",
     "gnss_fixes",
+    "imu",
     "gnss_from_rtklib",
     "imu_from_rtklib",
     "imu_samples",
@@ -882,6 +884,126 @@ def read_series(path: Any, *, format: str = "auto", columns: Any = None,
         "rate": rates[0] if len(rates) == 1 else rates,
         "rate_from_time_column": bool(r["rate_from_time_column"]),
         "warnings": list(r["warnings"]), "data": {c["name"]: c["samples"] for c in cols}})
+
+
+# ---------------------------------------------------------------------------------------------
+# The whole IMU calibration (latent imu)
+
+DEFAULT_IMU_MODEL = _latent.DEFAULT_IMU_MODEL
+
+
+class ImuCalibration(_Result):
+    """A static IMU recording calibrated axis by axis (see latent.imu)."""
+
+    _fields = ("source", "axes", "datasheet", "warnings", "kalibr", "kalibr_yaml")
+
+    def __init__(self, d: Dict[str, Any]):
+        super().__init__(d)
+        for a in self.axes:
+            a["selection"] = Selection(a["selection"])
+
+    @property
+    def models(self) -> Dict[str, Model]:
+        """The selected model of each column (per-sample parameters at the column's rate)."""
+        return {a["column"]: a["selection"].fit.model for a in self.axes}
+
+    def __getitem__(self, column: str) -> Dict[str, Any]:
+        for a in self.axes:
+            if a["column"] == column:
+                return a
+        raise KeyError(column)
+
+    def to_dataframe(self) -> Any:
+        """The datasheet table as a pandas DataFrame (pandas is an optional dependency)."""
+        import pandas as pd
+        return pd.DataFrame(self.datasheet)
+
+    _head = ["column", "quantity", "symbol", "GMWM", "low", "high", "Allan (IEEE 952)", "unit"]
+
+    def _rows(self):
+        nan = float("nan")
+        return [[r["column"], r["quantity"], r["symbol"],
+                 nan if r["gmwm"] is None else r["gmwm"], nan if r["gmwm_lo"] is None else r["gmwm_lo"],
+                 nan if r["gmwm_hi"] is None else r["gmwm_hi"],
+                 nan if r["allan_ieee952"] is None else r["allan_ieee952"], r["unit"]]
+                for r in self.datasheet]
+
+    def _title(self) -> str:
+        sel = ", ".join(f"{a['column']}: {a['selection'].best['text']}" for a in self.axes)
+        return f"{self.source}: {len(self.axes)} axes ({sel})"
+
+    def __repr__(self) -> str:
+        w = "".join(f"\nwarning: {x}" for x in self.warnings)
+        return f"<latent.ImuCalibration {self._title()}>\n" + _table_text(self._head, self._rows()) + w
+
+    def _repr_html_(self) -> str:
+        return _table_html(self._head, self._rows(), self._title())
+
+
+def imu(source: Any, rate: Optional[float] = None, model: Any = DEFAULT_IMU_MODEL, *,
+        criterion: str = "wvic", gyro_columns: Any = None, accel_columns: Any = None,
+        gyro_unit: Optional[str] = None, accel_unit: Optional[str] = None,
+        units: Optional[Dict[str, str]] = None, rostopic: Optional[str] = None,
+        weights: str = "diagonal", ci: Any = "asymptotic", confidence: float = 0.95,
+        robust: bool = False, efficiency: float = 0.6, levels: Any = None,
+        bootstrap_replicates: int = 100, seed: int = 1, imu_constraints: bool = False,
+        max_iterations: int = 500, threads: int = 0, **read_options: Any) -> ImuCalibration:
+    if isinstance(source, (str, _os.PathLike)):
+        rec = read_series(source, rate=rate, **read_options)
+        name = str(rec.path)
+        names, col_units = list(rec.names), list(rec.units)
+        cols = [rec.data[n] for n in names]
+        if isinstance(rec.rate, list):
+            raise ValueError(f"{name}: the columns have different rates {rec.rate}")
+        rates = [float(rec.rate)] * len(names)
+        if units:
+            raise ValueError("units applies to arrays; a file's units come from its header "
+                             "(or gyro_unit/accel_unit)")
+    else:
+        if read_options:
+            raise ValueError(f"{', '.join(read_options)}: apply to a file; pass its path")
+        if rate is None:
+            raise ValueError("rate: give the sampling rate [Hz] with arrays")
+        if hasattr(source, "columns") and hasattr(source, "__getitem__"):  # pandas DataFrame
+            data = {str(c): source[c] for c in source.columns}
+        elif isinstance(source, dict):
+            data = {str(k): v for k, v in source.items()}
+        else:
+            raise TypeError(f"source: {type(source).__name__}; expected a file path, a dict of "
+                            "arrays or a pandas DataFrame")
+        name = "arrays"
+        names = list(data)
+        cols = [_as_series(data[n], n) for n in names]
+        col_units = [(units or {}).get(n, "") for n in names]
+        rates = [float(rate)] * len(names)
+    co = _latent._ImuColumns()
+    for attr, v in (("gyro_columns", gyro_columns), ("accel_columns", accel_columns)):
+        if v is not None:  # "gx,gy,gz" or a sequence of names
+            cols_of = v.split(",") if isinstance(v, str) else [str(c) for c in v]
+            setattr(co, attr, [c.strip() for c in cols_of])
+        setattr(co, attr + "_name", attr)
+    co.gyro_unit, co.accel_unit = gyro_unit or "", accel_unit or ""
+    co.gyro_unit_name, co.accel_unit_name = "gyro_unit", "accel_unit"
+    per_column: Dict[str, Model] = {}
+    if isinstance(model, dict):
+        default = Model(DEFAULT_IMU_MODEL, rate=rates[0] if rates else 1.0)
+        for k, v in model.items():
+            per_column[str(k)] = _as_model(v, rates[0] if rates else 1.0, f"model[{k!r}]")
+    else:
+        default = _as_model(model, rates[0] if rates else 1.0)
+    a = _fit_args(weights, ci, confidence, robust, efficiency, levels, bootstrap_replicates, seed,
+                  imu_constraints, False, max_iterations, threads, "")
+    topic = rostopic or read_options.get("topic") or "/imu0"
+    r = ImuCalibration(dict(_latent.imu(names, col_units, rates, cols, name, co, default,
+                                        per_column, a, str(criterion).replace("_", "-"), topic),
+                            source=name))
+    for ax in r.axes:
+        if _failed(ax["selection"].fit.status):
+            err = EstimationError(f"column '{ax['column']}': the selected model's fit: "
+                                  f"{ax['selection'].fit.message}")
+            err.result = r
+            raise err
+    return r
 
 
 # ---------------------------------------------------------------------------------------------

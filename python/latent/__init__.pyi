@@ -700,6 +700,75 @@ def align_static_then_course(imu: ImuSamples, gnss: GnssFixes, static_speed_m_s:
     it."""
 
 
+DEFAULT_IMU_MODEL: str  # "QN+WN+RW+DR+3*GM", `latent imu`'s default maximal model
+
+
+class ImuCalibration:
+    """A static IMU recording calibrated axis by axis (latent.imu): the numbers of
+    ``latent imu FILE --json`` (summary.json) for the same file and settings.
+
+    axes: one dict per axis: column, sensor ("gyro", "accel"), axis ("x", "y", "z"), unit (SI:
+        rad/s, m/s²), rate [Hz], n, allan (overlapping octave AD: m, tau [s], adev, lo, hi, edf),
+        readoffs (IEEE 952 N, B, K: symbol, name, unit, tau, adev, slope, value), slopes (the
+        Allan-slope estimates: term, first, last, name, symbol, unit, value, lo, hi, points),
+        selection (a latent.Selection: the ranking and the selected model's fit, per-sample
+        parameters in SI), model_bias_instability (value, lo, hi, unit), seconds.
+    datasheet: rows {column, quantity, symbol, unit, gmwm, gmwm_lo, gmwm_hi, allan_ieee952} in
+        datasheet units (deg/√h, deg/h, µg, ...; None where a quantity has no value).
+    warnings: the GMWM and Allan white-noise densities disagreeing by more than 25 %.
+    kalibr: Kalibr's four noise terms and update_rate, rostopic (None without both sensors);
+        kalibr_yaml: the imu.yaml text ``latent imu -o DIR`` writes."""
+
+    source: str
+    axes: List[Dict[str, Any]]
+    datasheet: List[Dict[str, Any]]
+    warnings: List[str]
+    kalibr: Optional[Dict[str, Any]]
+    kalibr_yaml: Optional[str]
+
+    @property
+    def models(self) -> Dict[str, Model]:
+        """The selected model of each column (per-sample parameters at the column's rate)."""
+
+    def __getitem__(self, column: str) -> Dict[str, Any]:
+        """The axis of a column by name."""
+
+    def to_dataframe(self) -> Any:
+        """The datasheet table as a pandas DataFrame (pandas is an optional dependency)."""
+
+    def to_dict(self) -> Dict[str, Any]: ...
+
+
+def imu(source: Any, rate: Optional[float] = None, model: Any = ..., *, criterion: str = "wvic",
+        gyro_columns: Union[None, str, Sequence[str]] = None,
+        accel_columns: Union[None, str, Sequence[str]] = None, gyro_unit: Optional[str] = None,
+        accel_unit: Optional[str] = None, units: Optional[Dict[str, str]] = None,
+        rostopic: Optional[str] = None, weights: str = "diagonal", ci: Any = "asymptotic",
+        confidence: float = 0.95, robust: bool = False, efficiency: float = 0.6,
+        levels: Any = None, bootstrap_replicates: int = 100, seed: int = 1,
+        imu_constraints: bool = False, max_iterations: int = 500, threads: int = 0,
+        **read_options: Any) -> ImuCalibration:
+    """The whole calibration of a static IMU recording, as ``latent imu`` (docs/imu.md): per axis
+    the Allan deviation with intervals, the IEEE 952 read-offs and Allan-slope estimates, the
+    selection of a model among the sub-models of `model` and its fit; one datasheet table for all
+    axes; Kalibr's noise terms.
+
+    source: a recording file (what latent.read_series reads; read_options are its keywords:
+        format, time_column, topic, columns, ...), a dict of arrays or a pandas DataFrame (then
+        `rate` [Hz] is needed and `units` maps column names to units).
+    rate: sampling rate [Hz] (a file: None reads it from its time column).
+    model: the maximal model text (default DEFAULT_IMU_MODEL) for every axis, or a dict column →
+        model text for some (the others get the default).
+    criterion: "wvic" or "smallest-adequate". gyro_columns, accel_columns: x, y, z column names
+        (a list or "a,b,c"; default: detected by name: gyro_x, gx, wx, acc_x, ax, ...). gyro_unit,
+        accel_unit: the samples' unit (rad/s, deg/s, deg/h, ...; m/s^2, g, mg, ...; default: each
+        column's header unit). rostopic: written into kalibr_yaml (default: the topic read
+        option, else "/imu0"). The other keywords are latent.fit's (the selected fit's settings).
+    Raises ValueError for bad input (the CLI's exit 2, same messages with these keyword names in
+    place of the flags) and EstimationError when a selected model's fit fails (the result is on
+    the exception)."""
+
+
 class RegressionResult:
     """One station component's trajectory and noise fit (latent.regress): the numbers of
     ``latent regress --json`` for the same file and settings.
@@ -754,7 +823,9 @@ def regress(series: Any, model: Union[Model, str, None] = "WN+PL", method: str =
         ones), a GnssSeries from read_gnss, or a value array with its epochs `mjd` [MJD].
     model: the noise, e.g. "WN+PL", "WN+FL", "WN+RW", "WN+AR1" (per grid step, values ignored).
     method: "gmwmx" (OLS, GMWM of the residuals matched to their exact expected WV, sandwich
-        covariance), "gmwmx2" (one GLS round with the fitted noise) or "ols" (white-noise errors).
+        covariance), "gmwmx2" (one GLS round with the fitted noise), "mle" (the exact Gaussian
+        likelihood, from the GMWMX start; of the contrasts y_i − y_0 when the noise has FL or RW)
+        or "ols" (white-noise errors).
     seasonal: 0, 1 (annual) or 2 (+ semi-annual). steps: epochs as MJD numbers or "YYYY-MM-DD"
         (inside the span); header_offsets: also the file's own offsets (Hector "# offset").
     steps_file: an NGL steps file (the station's equipment changes and earthquakes; those outside

@@ -6,6 +6,7 @@ trajectory + noise regression per GNSS station file.
     table = latent.fleet.calibrate(paths, 100, "WN+RW+GM", client="tcp://scheduler:8786")
     table = latent.fleet.calibrate(paths, 100, "WN+RW+GM", client="serial")   # no Dask
     velocities = latent.fleet.regress(stations, "WN+PL", component="up")     # a GNSS network
+    sheet = latent.fleet.imu(paths, rate=100)          # latent imu per file: datasheet per axis
 
 Each file is one task: the worker reads it (arrays travel as file paths, never as pickles), fits
 every selected column and returns one row per column. A file that cannot be read gives one row
@@ -27,7 +28,8 @@ from typing import Any, Dict, Iterable, List, Optional
 
 import latent
 
-__all__ = ["WORKER_ENV", "calibrate", "calibrate_file", "regress", "regress_file"]
+__all__ = ["WORKER_ENV", "calibrate", "calibrate_file", "imu", "imu_file", "regress",
+           "regress_file"]
 
 #: The environment of the LocalCluster's worker processes: one OpenMP thread each (a worker is one
 #: core; the library's parallel loops would otherwise oversubscribe the machine).
@@ -237,3 +239,66 @@ def regress(paths: Iterable[Any], model: str = "WN+PL", method: str = "gmwmx", *
 
     rows = _run(paths, regress_file, args, lost, client, n_workers, progress)
     return _table(rows, as_dataframe, REGRESS_FIELDS)
+
+
+# Columns every IMU row has, before the datasheet quantities'.
+IMU_FIELDS = ("file", "column", "sensor", "axis", "unit", "rate", "n", "model", "status", "message",
+              "error", "seconds")
+
+
+def imu_file(path: str, rate: Optional[float], model: Any,
+             options: Optional[Dict[str, Any]] = None) -> List[Dict[str, Any]]:
+    """The rows of one recording: one per IMU axis (what every task of imu runs)."""
+    t0 = time.perf_counter()
+    base: Dict[str, Any] = {k: None for k in IMU_FIELDS}
+    base["file"] = str(path)
+    try:
+        c = latent.imu(path, rate, model, **(options or {}))
+    except Exception as e:  # noqa: BLE001 - reported in the row, never raised
+        result = getattr(e, "result", None)
+        if result is None:
+            return [dict(base, status="error", error=_error_text(e),
+                         seconds=time.perf_counter() - t0)]
+        c = result  # a selected fit failed: its axes are still reported, with their statuses
+    rows = []
+    for a in c.axes:
+        fit = a["selection"].fit
+        row = dict(base, column=a["column"], sensor=a["sensor"], axis=a["axis"], unit=a["unit"],
+                   rate=a["rate"], n=a["n"], model=str(fit.model), status=fit.status,
+                   message=fit.message, seconds=a["seconds"])
+        for q in c.datasheet:
+            if q["column"] != a["column"]:
+                continue
+            k = q["quantity"]
+            row[k] = math.nan if q["gmwm"] is None else q["gmwm"]
+            row[k + ".lo"] = math.nan if q["gmwm_lo"] is None else q["gmwm_lo"]
+            row[k + ".hi"] = math.nan if q["gmwm_hi"] is None else q["gmwm_hi"]
+            row[k + ".allan"] = math.nan if q["allan_ieee952"] is None else q["allan_ieee952"]
+            row[k + ".unit"] = q["unit"]
+        rows.append(row)
+    return rows
+
+
+def imu(paths: Iterable[Any], rate: Optional[float] = None, model: Any = None, *,
+        client: Any = None, n_workers: Optional[int] = None, progress: bool = False,
+        as_dataframe: Optional[bool] = None, **options: Any) -> Any:
+    """latent.imu on every recording (a production line of IMUs), one Dask task per file.
+
+    rate, model: as latent.imu (model None: its default maximal model); options: its keywords
+        (criterion, gyro_columns, gyro_unit, ..., and latent.read_series' for the files).
+    client, n_workers, progress, as_dataframe: as calibrate.
+    Returns one row per file and IMU axis: file, column, sensor, axis, unit (SI), rate, n, model
+    (the selected fit), status, message, error (a file that cannot be read or calibrated is one
+    row with its error, never an exception), seconds, then each datasheet quantity of the axis
+    (angle_random_walk, bias_instability, ...): its GMWM value, .lo, .hi, .allan (the IEEE 952
+    read-off) and .unit (datasheet units).
+    """
+    paths = [str(p) for p in paths]
+    args = (rate, latent.DEFAULT_IMU_MODEL if model is None else model, options)
+
+    def lost(path: str, e: BaseException) -> List[Dict[str, Any]]:
+        return [dict({k: None for k in IMU_FIELDS}, file=path, status="error",
+                     error=_error_text(e))]
+
+    rows = _run(paths, imu_file, args, lost, client, n_workers, progress)
+    return _table(rows, as_dataframe, IMU_FIELDS)

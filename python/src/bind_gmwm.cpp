@@ -1,4 +1,6 @@
-// latent.fit and latent.select (the gmwm module).
+// latent.fit, latent.select and latent.fit_pooled (the gmwm module), and latent.imu (the calibrate
+// module's whole IMU calibration, which runs the selection per axis).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -8,11 +10,13 @@
 #include <pybind11/stl.h>
 
 #include "common.hpp"
+#include "latent/calibrate/imu_calibration.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/series.hpp"
 #include "latent/gmwm/fit.hpp"
 #include "latent/gmwm/pooled.hpp"
 #include "latent/gmwm/select.hpp"
+#include "latent/io/kalibr.hpp"
 #include "latent/process/model.hpp"
 
 namespace latent::python {
@@ -195,35 +199,14 @@ py::dict fit(const InputArray& x, const process::Model& model, double rate_hz, c
   return fit_dict(f);
 }
 
-py::dict select(const InputArray& x, const process::Model& maximal, double rate_hz,
-                const FitArgs& a, const std::string& criterion, const std::string& optimism,
-                int optimism_replicates) {
-  const auto s = samples_of(x, "x");
-  require_valid_rate(rate_hz, "rate");
-  gmwm::SelectOptions opt;
-  opt.fit = options(a);
-  if (criterion == "wvic") {
-    opt.criterion = gmwm::Criterion::wvic;
-  } else if (criterion == "smallest-adequate") {
-    opt.criterion = gmwm::Criterion::smallest_adequate;
-  } else {
-    throw InvalidArgument("criterion = '" + criterion + "': expected wvic or smallest-adequate");
-  }
-  if (optimism == "asymptotic") {
-    opt.optimism = gmwm::Optimism::asymptotic;
-  } else if (optimism == "bootstrap") {
-    opt.optimism = gmwm::Optimism::bootstrap;
-  } else {
-    throw InvalidArgument("optimism = '" + optimism + "': expected asymptotic or bootstrap");
-  }
-  opt.optimism_replicates = optimism_replicates;
-  const process::Model m(maximal);
-  const std::string unit = a.unit;
-  gmwm::Selection sel;
-  {
-    py::gil_scoped_release unlocked;
-    sel = gmwm::select(SeriesView{s, rate_hz, unit, "x"}, m, opt);
-  }
+gmwm::Criterion parse_criterion(const std::string& criterion) {
+  if (criterion == "wvic") return gmwm::Criterion::wvic;
+  if (criterion == "smallest-adequate") return gmwm::Criterion::smallest_adequate;
+  throw InvalidArgument("criterion = '" + criterion + "': expected wvic or smallest-adequate");
+}
+
+// The dictionary of latent.select (also each axis' `selection` in latent.imu).
+py::dict selection_dict(const gmwm::Selection& sel, double rate_hz) {
   py::dict d;
   d["status"] = std::string(to_string(sel.status));
   d["message"] = sel.message;
@@ -267,6 +250,172 @@ py::dict select(const InputArray& x, const process::Model& maximal, double rate_
   t["final_fit"] = sel.timings.final_fit;
   t["total"] = sel.timings.total;
   d["timings_s"] = t;
+  return d;
+}
+
+py::dict select(const InputArray& x, const process::Model& maximal, double rate_hz,
+                const FitArgs& a, const std::string& criterion, const std::string& optimism,
+                int optimism_replicates) {
+  const auto s = samples_of(x, "x");
+  require_valid_rate(rate_hz, "rate");
+  gmwm::SelectOptions opt;
+  opt.fit = options(a);
+  opt.criterion = parse_criterion(criterion);
+  if (optimism == "asymptotic") {
+    opt.optimism = gmwm::Optimism::asymptotic;
+  } else if (optimism == "bootstrap") {
+    opt.optimism = gmwm::Optimism::bootstrap;
+  } else {
+    throw InvalidArgument("optimism = '" + optimism + "': expected asymptotic or bootstrap");
+  }
+  opt.optimism_replicates = optimism_replicates;
+  const process::Model m(maximal);
+  const std::string unit = a.unit;
+  gmwm::Selection sel;
+  {
+    py::gil_scoped_release unlocked;
+    sel = gmwm::select(SeriesView{s, rate_hz, unit, "x"}, m, opt);
+  }
+  return selection_dict(sel, rate_hz);
+}
+
+// latent.imu: `latent imu` on columns already read (names, units, rates, samples), with the CLI's
+// column choice, SI conversion, selection and datasheet (calibrate::calibrate_imu).
+py::object finite(double v) { return std::isfinite(v) ? py::object(py::float_(v)) : py::none(); }
+
+py::dict interval_dict(const calibrate::Interval& i) {
+  py::dict d;
+  d["value"] = finite(i.value);
+  d["lo"] = finite(i.low);
+  d["hi"] = finite(i.high);
+  return d;
+}
+
+py::dict imu(const std::vector<std::string>& names, const std::vector<std::string>& units,
+             const std::vector<double>& rates, const std::vector<InputArray>& columns,
+             const std::string& source, const calibrate::ImuColumnOptions& co,
+             const process::Model& maximal, const std::map<std::string, process::Model>& per_column,
+             const FitArgs& a, const std::string& criterion, const std::string& rostopic) {
+  if (names.size() != columns.size() || units.size() != columns.size() ||
+      rates.size() != columns.size())
+    throw InvalidArgument("imu: names, units, rates and columns differ in length");
+  std::vector<calibrate::ImuAxis> axes;
+  try {
+    axes = calibrate::choose_imu_axes(names, co);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(source + ": " + e.what());
+  }
+  for (const auto& [name, model] : per_column)
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw InvalidArgument("model: no column '" + name + "' in " + source);
+  calibrate::ImuCalibrationOptions opt;
+  opt.select.fit = options(a);
+  opt.select.criterion = parse_criterion(criterion);
+  std::vector<calibrate::AxisInput> inputs;
+  for (const auto& ax : axes) {
+    const auto i = ax.column;
+    require_valid_rate(rates[i], "rate");
+    Series s;
+    s.name = names[i];
+    s.unit = units[i];
+    s.rate_hz = rates[i];
+    const auto v = samples_of(columns[i], names[i]);
+    s.samples.assign(v.begin(), v.end());
+    inputs.push_back(calibrate::si_axis_input(s, ax, co, source));
+    const auto it = per_column.find(names[i]);
+    opt.maximal_per_axis.push_back(it == per_column.end() ? maximal : it->second);
+  }
+  calibrate::ImuCalibration cal;
+  {
+    py::gil_scoped_release unlocked;
+    cal = calibrate::calibrate_imu(inputs, opt);
+  }
+  py::dict d;
+  py::list jaxes;
+  for (std::size_t k = 0; k < cal.axes.size(); ++k) {
+    const auto& c = cal.axes[k];
+    py::dict e;
+    e["column"] = c.column;
+    e["sensor"] = std::string(calibrate::to_string(c.sensor));
+    e["axis"] = std::string(1, c.axis);
+    e["unit"] = c.unit;
+    e["rate"] = inputs[k].series.rate_hz;
+    e["n"] = inputs[k].series.size();
+    py::dict av;
+    av["m"] = to_numpy(c.allan.m);
+    av["tau"] = to_numpy(c.allan.tau_s);
+    av["adev"] = to_numpy(c.allan.deviation);
+    av["lo"] = to_numpy(c.allan.dev_low);
+    av["hi"] = to_numpy(c.allan.dev_high);
+    av["edf"] = to_numpy(c.allan.edf);
+    e["allan"] = av;
+    py::list ro;
+    for (const auto& r : c.readoffs) {
+      py::dict x;
+      x["symbol"] = r.symbol;
+      x["name"] = r.name;
+      x["unit"] = r.unit;
+      x["tau"] = r.tau_s;
+      x["adev"] = r.adev;
+      x["slope"] = r.slope;
+      x["value"] = r.value;
+      ro.append(x);
+    }
+    e["readoffs"] = ro;
+    py::list sl;
+    for (const auto& r : c.slopes) {
+      py::dict x;
+      x["term"] = std::string(calibrate::to_string(r.range.term));
+      x["first"] = r.range.first;
+      x["last"] = r.range.last;
+      x["name"] = r.name;
+      x["symbol"] = r.symbol;
+      x["unit"] = r.unit;
+      x["value"] = r.value;
+      x["lo"] = finite(r.ci_low);
+      x["hi"] = finite(r.ci_high);
+      x["points"] = r.points;
+      sl.append(x);
+    }
+    e["slopes"] = sl;
+    e["selection"] = selection_dict(c.selection, inputs[k].series.rate_hz);
+    py::dict bi = interval_dict(c.model_bias_instability);
+    bi["unit"] = c.unit;
+    e["model_bias_instability"] = bi;
+    e["seconds"] = c.seconds;
+    jaxes.append(e);
+  }
+  d["axes"] = jaxes;
+  py::list sheet;
+  for (const auto& r : cal.datasheet) {
+    py::dict x;
+    x["column"] = r.column;
+    x["quantity"] = r.quantity;
+    x["symbol"] = r.symbol;
+    x["unit"] = r.unit;
+    x["gmwm"] = r.gmwm ? finite(r.gmwm->value) : py::none();
+    x["gmwm_lo"] = r.gmwm ? finite(r.gmwm->low) : py::none();
+    x["gmwm_hi"] = r.gmwm ? finite(r.gmwm->high) : py::none();
+    x["allan_ieee952"] = r.allan ? finite(*r.allan) : py::none();
+    sheet.append(x);
+  }
+  d["datasheet"] = sheet;
+  d["warnings"] = cal.warnings;
+  if (auto k = calibrate::kalibr_export(cal)) {
+    k->rostopic = rostopic;
+    py::dict x;
+    x["gyroscope_noise_density"] = k->gyroscope_noise_density;
+    x["gyroscope_random_walk"] = k->gyroscope_random_walk;
+    x["accelerometer_noise_density"] = k->accelerometer_noise_density;
+    x["accelerometer_random_walk"] = k->accelerometer_random_walk;
+    x["update_rate"] = k->update_rate;
+    x["rostopic"] = k->rostopic;
+    d["kalibr"] = x;
+    d["kalibr_yaml"] = io::kalibr_imu_yaml(*k);
+  } else {
+    d["kalibr"] = py::none();
+    d["kalibr_yaml"] = py::none();
+  }
   return d;
 }
 
@@ -347,6 +496,21 @@ void bind_gmwm(py::module_& m) {
         py::arg("args"), py::arg("stationarity_test"), py::arg("stationarity_replicates"));
   m.def("select", &select, py::arg("x").noconvert(), py::arg("maximal"), py::arg("rate"),
         py::arg("args"), py::arg("criterion"), py::arg("optimism"), py::arg("optimism_replicates"));
+  py::class_<calibrate::ImuColumnOptions>(m, "_ImuColumns")
+      .def(py::init<>())
+      .def_readwrite("gyro_columns", &calibrate::ImuColumnOptions::gyro_columns)
+      .def_readwrite("accel_columns", &calibrate::ImuColumnOptions::accel_columns)
+      .def_readwrite("gyro_unit", &calibrate::ImuColumnOptions::gyro_unit)
+      .def_readwrite("accel_unit", &calibrate::ImuColumnOptions::accel_unit)
+      .def_readwrite("gyro_columns_name", &calibrate::ImuColumnOptions::gyro_columns_name)
+      .def_readwrite("accel_columns_name", &calibrate::ImuColumnOptions::accel_columns_name)
+      .def_readwrite("gyro_unit_name", &calibrate::ImuColumnOptions::gyro_unit_name)
+      .def_readwrite("accel_unit_name", &calibrate::ImuColumnOptions::accel_unit_name);
+  m.def("imu", &imu, py::arg("names"), py::arg("units"), py::arg("rates"),
+        py::arg("columns").noconvert(), py::arg("source"), py::arg("column_options"),
+        py::arg("maximal"), py::arg("per_column"), py::arg("args"), py::arg("criterion"),
+        py::arg("rostopic"));
+  m.attr("DEFAULT_IMU_MODEL") = std::string(calibrate::kDefaultImuModel);
 }
 
 }  // namespace latent::python

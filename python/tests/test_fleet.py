@@ -185,3 +185,38 @@ def test_fleet_regress_is_the_clis_network_csv(stations, cli, tmp_path):
     # Trends are real: 3 mm/yr within 4 standard errors at every station.
     ok = table[table["status"] != "error"]
     assert (abs(ok["trend"] - 3e-3) < 4 * ok["trend.se"]).all()
+
+
+def test_fleet_imu_is_latent_imu_per_file(tmp_path):
+    """Four IMU recordings (one corrupt) on a 2-process LocalCluster: the serial table, and each
+    row the datasheet latent.imu gives for its file."""
+    distributed = pytest.importorskip("dask.distributed")
+    paths = []
+    for i in range(3):
+        p = tmp_path / f"imu{i}.csv"
+        g = latent.simulate("WN(1e-6)+RW(1e-12)", 2 ** 14, rate=100, seed=60 + i)
+        a = latent.simulate("WN(1e-8)+RW(1e-14)", 2 ** 14, rate=100, seed=70 + i)
+        p.write_text("gyro_x[deg/s],acc_x[g]\n" +
+                     "".join(f"{u!r},{v!r}\n" for u, v in zip(g.tolist(), a.tolist())))
+        paths.append(p)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("gyro_x[deg/s],acc_x[g]\n1,2\n3,x\n")
+    paths.insert(1, bad)
+    serial = latent.fleet.imu(paths, 100, "WN+RW+GM", client="serial")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        table = latent.fleet.imu(paths, 100, "WN+RW+GM", client=client)
+    _same_table(serial, table)
+    assert table["file"].tolist() == [str(paths[0])] * 2 + [str(bad)] + [
+        str(p) for p in paths[2:] for _ in range(2)]
+    assert table[table["file"] == str(bad)]["status"].tolist() == ["error"]
+    for p in paths[:1] + paths[2:]:
+        c = latent.imu(p, 100, "WN+RW+GM")
+        rows = table[table["file"] == str(p)]
+        for q in c.datasheet:
+            mine = rows[rows["column"] == q["column"]].iloc[0]
+            for col, want in ((q["quantity"], q["gmwm"]),
+                              (q["quantity"] + ".allan", q["allan_ieee952"])):
+                got = mine[col]
+                assert got == want or (want is None and math.isnan(got)), (col, got, want)

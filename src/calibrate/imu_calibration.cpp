@@ -6,6 +6,7 @@
 #include <limits>
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include "latent/core/distributions.hpp"
 #include "latent/core/error.hpp"
@@ -294,6 +295,54 @@ std::optional<io::KalibrImu> kalibr_export(const ImuCalibration& c) {
     k.imu.notes.push_back(s);
   }
   return k.imu;
+}
+
+std::vector<ImuAxis> choose_imu_axes(const std::vector<std::string>& names,
+                                     const ImuColumnOptions& o) {
+  if (o.gyro_columns.empty() && o.accel_columns.empty()) return detect_imu_axes(names);
+  std::vector<ImuAxis> axes;
+  auto add = [&](const std::vector<std::string>& cols, Sensor s, const std::string& option) {
+    if (cols.size() > 3)
+      throw InvalidArgument(fmt::format("{} {}: {} columns, expected at most three (x, y, z)",
+                                        option, fmt::join(cols, ","), cols.size()));
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      std::size_t i = 0;
+      while (i < names.size() && names[i] != cols[k]) ++i;
+      if (i == names.size())
+        throw InvalidArgument(fmt::format("{}: no column '{}' in the file (columns: {})", option,
+                                          cols[k], fmt::join(names, ", ")));
+      axes.push_back({s, static_cast<char>('x' + k), i});
+    }
+  };
+  add(o.gyro_columns, Sensor::gyro, o.gyro_columns_name);
+  add(o.accel_columns, Sensor::accel, o.accel_columns_name);
+  return axes;
+}
+
+AxisInput si_axis_input(const Series& s, const ImuAxis& ax, const ImuColumnOptions& o,
+                        const std::string& source) {
+  const bool gyro = ax.sensor == Sensor::gyro;
+  const std::string& given = gyro ? o.gyro_unit : o.accel_unit;
+  const std::string unit = given.empty() ? s.unit : given;
+  if (unit.empty())
+    throw InvalidArgument(fmt::format(
+        "{}: column '{}' has no unit in its header; give {} (e.g. {})", source, s.name,
+        gyro ? o.gyro_unit_name : o.accel_unit_name, gyro ? "deg/s or rad/s" : "g or m/s^2"));
+  double k = 0.0;
+  try {
+    k = si_factor(unit, ax.sensor);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(fmt::format("{}: column '{}': {}", source, s.name, e.what()));
+  }
+  AxisInput in;
+  in.sensor = ax.sensor;
+  in.axis = ax.axis;
+  in.series.name = s.name;
+  in.series.rate_hz = s.rate_hz;
+  in.series.unit = std::string(si_unit(ax.sensor));
+  in.series.samples.resize(s.samples.size());
+  for (std::size_t i = 0; i < s.samples.size(); ++i) in.series.samples[i] = s.samples[i] * k;
+  return in;
 }
 
 }  // namespace latent::calibrate

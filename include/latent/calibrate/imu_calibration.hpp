@@ -37,6 +37,27 @@ struct AxisInput {
   char axis = 'x';
 };
 
+// Which columns are the IMU's axes and in which unit (`latent imu`'s --gyro-columns ... options,
+// and latent.imu's keywords); the *_name fields say how the caller calls each option in messages.
+struct ImuColumnOptions {
+  std::vector<std::string> gyro_columns, accel_columns;  // x, y, z in order; both empty: by name
+  std::string gyro_unit, accel_unit;                     // empty: each column's header unit
+  std::string gyro_columns_name = "--gyro-columns", accel_columns_name = "--accel-columns";
+  std::string gyro_unit_name = "--gyro-unit", accel_unit_name = "--accel-unit";
+};
+
+// The axes among the columns `names`: the named ones, or those detect_imu_axes finds. Throws
+// InvalidArgument for more than three columns of a sensor or a name the file does not have (the
+// message names the option and lists the file's columns), and what detect_imu_axes throws.
+std::vector<ImuAxis> choose_imu_axes(const std::vector<std::string>& names,
+                                     const ImuColumnOptions& o);
+
+// The samples of one axis converted to SI, in the unit of the options or else of the column's
+// header. Throws InvalidArgument (prefixed with `source`, the file) for a column without a unit
+// when none is given, and for a unit si_factor does not know.
+AxisInput si_axis_input(const Series& s, const ImuAxis& ax, const ImuColumnOptions& o,
+                        const std::string& source);
+
 // Progress: stage ("allan", "select"), the axis (0-based) and the fraction done of that stage.
 using ImuProgress = std::function<void(std::string_view stage, std::size_t axis, double fraction)>;
 
