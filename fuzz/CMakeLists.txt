@@ -7,7 +7,9 @@ foreach(src IN LISTS fuzz_srcs)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   # Link only the module under test, so the fuzz build stays small.
-  if(name MATCHES "^(csv|bag|gnss)_")
+  # src/ too: targets of internal headers (src/<module>/*.hpp) include "<module>/x.hpp".
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  if(name MATCHES "^(csv|bag|gnss|npy)_")
     target_link_libraries(${name} PRIVATE latent::io)
   elseif(name MATCHES "^model_text_")
     target_link_libraries(${name} PRIVATE latent::process)

@@ -102,9 +102,9 @@ void emit_or_fail(const OutputArgs& o, const nlohmann::json& json,
                   const std::function<std::string()>& csv, const std::function<void()>& table,
                   const std::string& failure);
 // "column 'x': message" for the first result with Status::numerical_failure (a NaN/Inf along the
-// way), "" when there is none. `results[c]` belongs to `series[c]`.
-template <class Results>
-std::string first_numerical_failure(const Results& results, const std::vector<Series>& series) {
+// way), "" when there is none. `results[c]` belongs to `series[c]` (anything with a `name`).
+template <class Results, class Columns = std::vector<Series>>
+std::string first_numerical_failure(const Results& results, const Columns& series) {
   for (std::size_t c = 0; c < results.size(); ++c)
     if (results[c].status == Status::numerical_failure)
       return "column '" + series[c].name + "': " + results[c].message;

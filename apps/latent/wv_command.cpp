@@ -4,6 +4,8 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "latent/core/error.hpp"
+#include "latent/io/f64_column.hpp"
 #include "latent/variance/wavelet_variance.hpp"
 #include "text_table.hpp"
 
@@ -24,10 +26,30 @@ void run(const InputArgs& in, const WvArgs& a, const OutputArgs& out) {
   opt.levels = a.levels;
   opt.alpha = 1.0 - a.confidence;
   if (!begin_run(out, {}, {in.path})) return;
-  const io::SeriesFile f = load_input(in);
+  // A raw float64 or .npy file of one column is read straight into its storage (one copy, not
+  // two: io::read_f64_column); any other file as every verb reads it.
+  struct Column {
+    std::string name, unit;
+  };
+  std::vector<Column> cols;
   std::vector<variance::WaveletVariance> results;
-  for (const auto& s : f.series) {
-    results.push_back(variance::wavelet_variance(s.samples, opt, s.rate_hz));
+  require_input_file(in.path, "input");
+  io::SeriesReadOptions ro = to_read_options(in);
+  ro.csv.require_finite = true;  // as load_input
+  if (auto m = io::read_f64_column(in.path, ro)) {
+    try {  // its screening is the first pass over the samples
+      results.push_back(variance::wavelet_variance(m->samples(), opt, m->rate_hz));
+    } catch (const InvalidArgument&) {
+      io::require_finite_column(*m, in.path);  // a non-finite sample: the reader's message
+      throw;
+    }
+    cols.push_back({m->name, m->unit});
+  } else {
+    const io::SeriesFile f = load_input(in);
+    for (const auto& s : f.series) {
+      results.push_back(variance::wavelet_variance(s.samples, opt, s.rate_hz));
+      cols.push_back({s.name, s.unit});
+    }
   }
   nlohmann::json j;
   j["file"] = in.path;
@@ -35,9 +57,9 @@ void run(const InputArgs& in, const WvArgs& a, const OutputArgs& out) {
   for (std::size_t c = 0; c < results.size(); ++c) {
     const auto& r = results[c];
     nlohmann::json jc;
-    jc["column"] = f.series[c].name;
-    jc["unit"] = f.series[c].unit;
-    jc["variance_unit"] = squared_unit(f.series[c].unit);
+    jc["column"] = cols[c].name;
+    jc["unit"] = cols[c].unit;
+    jc["variance_unit"] = squared_unit(cols[c].unit);
     jc["rate_hz"] = r.rate_hz;
     jc["n"] = r.n;
     jc["estimator"] = r.estimator;
@@ -61,8 +83,7 @@ void run(const InputArgs& in, const WvArgs& a, const OutputArgs& out) {
       for (Eigen::Index i = 0; i < r.scales.size(); ++i) {
         s += fmt::format("{},{},{},{},{},{},{},{}\n", exact(r.scales[i]),
                          exact(r.scales[i] / r.rate_hz), exact(r.variance[i]), exact(r.ci_low[i]),
-                         exact(r.ci_high[i]), exact(r.edf[i]), r.n_coefficients[i],
-                         f.series[c].name);
+                         exact(r.ci_high[i]), exact(r.edf[i]), r.n_coefficients[i], cols[c].name);
       }
     }
     return s;
@@ -70,9 +91,9 @@ void run(const InputArgs& in, const WvArgs& a, const OutputArgs& out) {
   auto table = [&] {
     for (std::size_t c = 0; c < results.size(); ++c) {
       const auto& r = results[c];
-      const std::string u2 = squared_unit(f.series[c].unit);
+      const std::string u2 = squared_unit(cols[c].unit);
       fmt::print("Haar wavelet variance of '{}' ({} samples at {} Hz), {}, {} % intervals\n",
-                 f.series[c].name, r.n, num(r.rate_hz, 8), r.estimator, num(100 * a.confidence, 4));
+                 cols[c].name, r.n, num(r.rate_hz, 8), r.estimator, num(100 * a.confidence, 4));
       if (r.status != Status::ok) fmt::print("  status: {}: {}\n", to_string(r.status), r.message);
       TextTable t({"level", "scale [samples]", "scale [s]", "variance [" + u2 + "]", "low", "high",
                    "coefficients"});
@@ -86,7 +107,7 @@ void run(const InputArgs& in, const WvArgs& a, const OutputArgs& out) {
     }
   };
   // A NaN/Inf along the way is a failed estimation (exit 3, no file), never a table with exit 0.
-  emit_or_fail(out, j, csv, table, first_numerical_failure(results, f.series));
+  emit_or_fail(out, j, csv, table, first_numerical_failure(results, cols));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "io/file_bytes.hpp"
+#include "io/npy_layout.hpp"
 #include "latent/core/error.hpp"
 #include "latent/core/large_buffer.hpp"
 #include "latent/core/message.hpp"
@@ -253,6 +254,38 @@ Table parse_npy(std::string_view bytes, std::string_view source) {
     t.columns.push_back(Column{std::to_string(j), {}, std::move(v)});
   }
   return t;
+}
+
+std::optional<detail::NpyLayout> detail::npy_f8_single_column(std::string_view head,
+                                                              std::size_t size) {
+  if (head.size() > size || head.size() < 12 ||
+      head.substr(0, 6) != std::string_view("\x93NUMPY", 6))
+    return std::nullopt;
+  const int major = static_cast<unsigned char>(head[6]);
+  if (major < 1 || major > 3) return std::nullopt;
+  std::size_t header_len = 0, offset = 0;
+  if (major == 1) {
+    header_len = static_cast<unsigned char>(head[8]) |
+                 (static_cast<std::size_t>(static_cast<unsigned char>(head[9])) << 8);
+    offset = 10;
+  } else {
+    for (int i = 0; i < 4; ++i)
+      header_len |= static_cast<std::size_t>(static_cast<unsigned char>(head[8 + i])) << (8 * i);
+    offset = 12;
+  }
+  if (header_len > head.size() - offset) return std::nullopt;  // not all in `head`, or truncated
+  NpyHeader h;
+  try {
+    h = parse_header(head.substr(offset, header_len), "npy");
+  } catch (const IoError&) {
+    return std::nullopt;
+  }
+  offset += header_len;
+  if (h.endian != '<' || h.kind != 'f' || h.item != 8) return std::nullopt;
+  const bool one_column = h.shape.size() == 1 || (h.shape.size() == 2 && h.shape[1] == 1);
+  if (!one_column || h.shape[0] == 0) return std::nullopt;
+  if (h.shape[0] > (size - offset) / 8 || h.shape[0] * 8 != size - offset) return std::nullopt;
+  return detail::NpyLayout{offset, h.shape[0]};
 }
 
 Table read_npy(const std::filesystem::path& path) {

@@ -144,7 +144,8 @@ SeriesFile load_series(const std::filesystem::path& path, const SeriesReadOption
       break;
   }
   if (options.csv.require_finite && out.format != FileFormat::csv) {
-    for (const auto& c : table.columns) latent::require_finite(c.values, "column '" + c.name + "'");
+    for (const auto& c : table.columns)
+      latent::require_finite(c.values, path.string() + ": column '" + c.name + "'");
   }
   out.rows = table.rows();
   double rate = options.rate_hz;

@@ -1,5 +1,7 @@
 // End-to-end tests of the `latent` binary: real files in, exit codes, outputs, no partial files.
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -205,5 +207,76 @@ TEST_F(Cli, AllanFrequencyStabilityTypesAndPreparation) {
   EXPECT_EQ(j["average"], 5);
 }
 
+// The direct read of `latent wv` (io::read_f64_column).
+
+std::string without_file(std::string json_text) {  // the "file" field names the input
+  auto j = nlohmann::json::parse(json_text);
+  j.erase("file");
+  return j.dump();
+}
+
+// A raw .f64 file of one column and a one-column .npy are read straight into storage; the result
+// must be load_series' (two copies), which the same samples in a gzip file and a two-column raw
+// file (column 0) go through; a NaN gives load_series' error, a size that is not a whole number of
+// doubles too.
+TEST_F(Cli, WvReadsRawAndNpyDirectlyWithTheCopiedReadsResults) {
+  auto r =
+      run_cli("simulate --model 'WN(sigma2=1)+RW(gamma2=1e-4)' --n 50000 --rate 10 --seed 5 -o " +
+                  q("x.npy"),
+              dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli("simulate --model 'WN(sigma2=1)+RW(gamma2=1e-4)' --n 50000 --rate 10 --seed 5 -o " +
+                  q("x.csv"),
+              dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The same doubles as raw f64 (the .npy's data after its header), gzip'd, and as column 0 of two.
+  std::ifstream in(dir / "x.npy", std::ios::binary);
+  const std::string npy((std::istreambuf_iterator<char>(in)), {});
+  const std::size_t header = npy.size() - 50000 * 8;
+  const std::string raw = npy.substr(header);
+  write_text(dir / "x.f64", raw);
+  std::string two;
+  for (std::size_t i = 0; i < 50000; ++i) two += raw.substr(8 * i, 8) + std::string(8, '\0');
+  write_text(dir / "x2.f64", two);
+  ASSERT_EQ(std::system(("gzip -c " + q("x.f64") + " > " + q("x.f64.gz")).c_str()), 0);
+
+  auto wv = [&](const std::string& args) {
+    const auto res = run_cli("wv " + args + " --rate 10 --json", dir.path());
+    EXPECT_EQ(res.exit_code, 0) << args << ": " << res.err;
+    return res.exit_code == 0 ? without_file(res.out) : std::string();
+  };
+  const std::string copied = wv(q("x.f64.gz") + " --format raw");
+  ASSERT_FALSE(copied.empty());
+  EXPECT_EQ(wv(q("x.f64")), copied);
+  EXPECT_EQ(wv(q("x.npy")), copied);
+  EXPECT_EQ(wv(q("x.f64") + " --columns 0"), copied);
+  EXPECT_EQ(wv(q("x2.f64") + " --raw-columns 2 --columns 0"), copied);
+  // A WV of the samples at all: 50000 of WN(1) at level 1 is σ²/2 = 0.5 within 5 % (SE ≈ 0.9 %).
+  const auto j = nlohmann::json::parse(copied);
+  EXPECT_NEAR(j["columns"][0]["variance"][0].get<double>(), 0.5, 0.025);
+
+  // A NaN: the copied read's message, exit 2.
+  std::string nan_raw = raw;
+  const double nan = std::nan("");
+  std::memcpy(nan_raw.data() + 8 * 123, &nan, 8);
+  write_text(dir / "nan.f64", nan_raw);
+  ASSERT_EQ(std::system(("gzip -c " + q("nan.f64") + " > " + q("nan.f64.gz")).c_str()), 0);
+  const auto mapped_err = run_cli("wv " + q("nan.f64") + " --rate 10", dir.path());
+  const auto copied_err = run_cli("wv " + q("nan.f64.gz") + " --format raw --rate 10", dir.path());
+  EXPECT_EQ(mapped_err.exit_code, 2);
+  EXPECT_EQ(copied_err.exit_code, 2);
+  EXPECT_NE(mapped_err.err.find("column '0'"), std::string::npos) << mapped_err.err;
+  EXPECT_NE(mapped_err.err.find("nan"), std::string::npos) << mapped_err.err;
+  auto tail = [](const std::string& e, const std::string& file) {  // after the file name
+    const auto p = e.find(file);
+    return p == std::string::npos ? e : e.substr(p + file.size());
+  };
+  EXPECT_EQ(tail(mapped_err.err, "nan.f64"), tail(copied_err.err, "nan.f64.gz")) << mapped_err.err;
+  // Not a whole number of doubles: the copied read reports it.
+  write_text(dir / "odd.f64", raw.substr(0, 8 * 100 + 3));
+  const auto odd = run_cli("wv " + q("odd.f64") + " --rate 10", dir.path());
+  EXPECT_EQ(odd.exit_code, 2);
+  EXPECT_NE(odd.err.find("not a multiple of 8"), std::string::npos) << odd.err;
+}
 }  // namespace
 }  // namespace latent::testing
