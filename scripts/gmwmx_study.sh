@@ -4,8 +4,8 @@
 # and 20 % missing days; GMWMX, GMWMX-2 and OLS on every series, the MLE on the first R_MLE) and
 # prints its markdown tables.
 #   scripts/gmwmx_study.sh [R] [table-prefix] [R_MLE]  (defaults: 500, /tmp/gmwmx_mc, R)
-# At R = R_MLE = 500 on 2 cores: about 25 min for WN+FL and 50 min for WN+PL, nearly all of it the
-# MLE (PL's κ is one more parameter and its fits take twice as long).
+# At R = R_MLE = 500 on the 2 cores (with other jobs beside it): 31 min for WN+FL and 56 min for
+# WN+PL, nearly all of it the MLE (PL's κ is one more parameter: its fits take twice as long).
 # Writes <prefix>.WN+PL.md and <prefix>.WN+FL.md. Needs a Release build of test_regression_mc
 # (BUILD_DIR, default build/release): cmake --preset release &&
 #   cmake --build --preset release --target test_regression_mc
