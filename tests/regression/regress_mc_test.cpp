@@ -20,8 +20,8 @@
 // R replicates per noise truth: LATENT_GMWMX_MC_R (default kDefaultR = 60), of which the first
 // R_mle = LATENT_GMWMX_MC_MLE_R (default kDefaultMleR = 10, at most R) are also fitted by the MLE
 // (≈ 2 s per series without gaps, 8 s with 20 % missing: the MLE is most of the tests' time);
-// scripts/gmwmx_study.sh runs the study for docs/validation.md. Set LATENT_GMWMX_MC_TABLE=<prefix> to also write the markdown table
-// (<prefix>.<truth>.md).
+// scripts/gmwmx_study.sh runs the study for docs/validation.md. Set LATENT_GMWMX_MC_TABLE=<prefix>
+// to also write the markdown table (<prefix>.<truth>.md).
 //
 // Assertions (per noise truth and missing share):
 //  1. Coverage of GMWMX and GMWMX-2. The count of covering intervals of R independent replicates is
