@@ -14,7 +14,7 @@
 #     -q -j THREADS`: wall time (target < 60 s on 2 threads) and peak RSS (/usr/bin/time -f %M),
 #     median of NET_RUNS runs, for the methods in NET_METHODS (default "ols gmwmx"; gmwmx2, whose
 #     conjugate-gradient solves took 68 s for the 1000 stations at 2e73b0b, on request).
-# Usage: bench/compare/regress_speed.sh [build/release/latent] [STATIONS=1000] [RUNS=11]
+# Usage: bench/compare/regress_speed.sh [build/release/latent] [STATIONS=1000 (0: DOBS only)] [RUNS=11]
 #        [NET_RUNS=3] [THREADS=2]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -56,7 +56,8 @@ else
   echo "$dobs absent: the DOBS part is skipped (set LATENT_SHARED_DATA)"
 fi
 
-# 2. The network.
+# 2. The network (STATIONS = 0: skipped).
+if [ "$stations" -eq 0 ]; then exit 0; fi
 if [ ! -f "$net/done" ]; then
   mkdir -p "$net"
   model="WN(sigma2=2.25e-6)+PL(kappa=-0.8,sigma2=1e-6)"
