@@ -5,7 +5,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <cmath>
 #include <string_view>
 
@@ -13,11 +12,6 @@
 
 namespace latent::io {
 namespace {
-
-std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 struct Fd {
   int fd = -1;
@@ -45,17 +39,13 @@ std::optional<F64Column> read_f64_column(const std::filesystem::path& path,
       !options.csv.time_column.empty())
     return std::nullopt;
   if (!options.csv.columns.empty() && options.csv.columns != "0") return std::nullopt;
-  const std::string ext = lower(path.extension().string());
   FileFormat format =
       options.format != FileFormat::detect ? options.format : format_from_extension(path);
   if (format != FileFormat::detect && format != FileFormat::raw && format != FileFormat::npy)
     return std::nullopt;
-  if (format == FileFormat::raw) {
-    bool f64 = options.raw_dtype == RawDtype::f64;
-    if (options.format == FileFormat::detect && ext == ".f64") f64 = true;
-    if (options.format == FileFormat::detect && ext == ".f32") f64 = false;
-    if (!f64 || options.raw_columns != 1) return std::nullopt;
-  }
+  if (format == FileFormat::raw &&
+      (raw_dtype_of(path, options) != RawDtype::f64 || options.raw_columns != 1))
+    return std::nullopt;
   Fd f;
   f.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   struct stat st {};

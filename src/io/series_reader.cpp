@@ -108,14 +108,7 @@ SeriesFile load_series(const std::filesystem::path& path, const SeriesReadOption
   }
   SeriesFile out;
   out.format = options.format != FileFormat::detect ? options.format : format_from_extension(path);
-  RawDtype dtype = options.raw_dtype;
-  {
-    std::filesystem::path p = path;
-    if (lower(p.extension().string()) == ".gz") p = p.stem();
-    const std::string ext = lower(p.extension().string());
-    if (options.format == FileFormat::detect && ext == ".f32") dtype = RawDtype::f32;
-    if (options.format == FileFormat::detect && ext == ".f64") dtype = RawDtype::f64;
-  }
+  const RawDtype dtype = raw_dtype_of(path, options);
   if (is_bag) {
     out.format = bag_kind == BagKind::ros1 ? FileFormat::ros1_bag : FileFormat::ros2_bag;
   } else if (out.format == FileFormat::detect) {
@@ -188,6 +181,15 @@ SeriesFile load_series(const std::filesystem::path& path, const SeriesReadOption
     out.series.push_back(std::move(s));
   }
   return out;
+}
+
+RawDtype raw_dtype_of(const std::filesystem::path& path, const SeriesReadOptions& options) {
+  std::filesystem::path p = path;
+  if (lower(p.extension().string()) == ".gz") p = p.stem();
+  const std::string ext = lower(p.extension().string());
+  if (options.format == FileFormat::detect && ext == ".f32") return RawDtype::f32;
+  if (options.format == FileFormat::detect && ext == ".f64") return RawDtype::f64;
+  return options.raw_dtype;
 }
 
 std::vector<Series> read_series(const std::filesystem::path& path,

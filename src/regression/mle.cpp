@@ -262,17 +262,19 @@ Minimum bfgs(const F& f, Eigen::VectorXd x, int max_iter) {
 
 }  // namespace
 
+bool all_stationary(const process::Model& m) {
+  for (std::size_t c = 0; c < m.size(); ++c)
+    if (!m[c].stationary()) return false;
+  return true;
+}
+
 double mle_m2ll(const Design& d, const process::Model& m) {
-  bool stationary = true;
-  for (std::size_t c = 0; c < m.size(); ++c) stationary &= m[c].stationary();
-  return Problem(d, !stationary).evaluate(m, false).m2ll;
+  return Problem(d, !all_stationary(m)).evaluate(m, false).m2ll;
 }
 
 MleFit fit_mle(const Design& d, const process::Model& start_model, double alpha) {
   MleFit out;
-  bool stationary = true;
-  for (std::size_t c = 0; c < start_model.size(); ++c) stationary &= start_model[c].stationary();
-  const Problem pb(d, !stationary);
+  const Problem pb(d, !all_stationary(start_model));
 
   // The first component's variance is the scale (profiled): it is held at 1 in u, the others are
   // ratios to it. Shape parameters start inside their domain (|κ|, |φ| ≤ 0.995).

@@ -48,6 +48,10 @@ SeriesFile load_series(const std::filesystem::path& path, const SeriesReadOption
 std::vector<Series> read_series(const std::filesystem::path& path,
                                 const SeriesReadOptions& options = {});
 
+// The sample type of a raw file: the .f32 / .f64 extension (under a .gz too) when the format is
+// detected, else options.raw_dtype.
+RawDtype raw_dtype_of(const std::filesystem::path& path, const SeriesReadOptions& options);
+
 // Format implied by the file name (".csv.gz" → csv, ".npy" → npy, ".f32" → raw, ...); detect if
 // unknown.
 FileFormat format_from_extension(const std::filesystem::path& path);
