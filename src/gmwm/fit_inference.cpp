@@ -23,6 +23,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::uint64_t kStreamIntervals = 2;
+// Fewest equivalent degrees of freedom of a level used by the weak-identification checks.
+constexpr double kCheckEdf = 10.0;
 
 // Unconstrained transforms of MATHS 4.1 by domain: forward, inverse, and dv/du.
 double to_u(double v, process::Domain d) {
@@ -199,6 +201,7 @@ void infer(const InferenceInput& in, Fit& out) {
   };
   // Degenerate GMs whose variance fit() moved to another component (user indices).
   std::vector<std::string> absorbed_msg(user.size());
+  std::vector<bool> absorbed_into_wn(user.size(), false);
   for (const auto& a : in.absorbed) {
     std::size_t k = user.size(), into = user.size();
     for (std::size_t u = 0; u < user.size(); ++u) {
@@ -219,6 +222,7 @@ void infer(const InferenceInput& in, Fit& out) {
                         sci(a.variance) + " (" + (user[k].code() == "GM" ? "β" : "φ") +
                         " held at the white-noise limit; its variance keeps an interval); use WN";
     } else if (user[into].code() == "WN") {
+      absorbed_into_wn[k] = true;
       absorbed_msg[k] = like_wn + ": absorbed into " + component_name(into) + " (its variance " +
                         sci(a.variance) + " is counted in " + component_name(into) +
                         ", whose interval is that of the sum); drop it or use WN";
@@ -229,6 +233,9 @@ void infer(const InferenceInput& in, Fit& out) {
                         ", whose interval is that of the sum)";
     }
   }
+  // Components held at ~0 because negligible at every fitted level (user indices): the
+  // weak-identification check below brings them back (explore_released).
+  std::vector<bool> released_user(user.size(), false);
   // Parameters held by the fit (absorbed or white-noise GMs, degeneracy.hpp), user indices.
   std::vector<bool> fit_held(static_cast<std::size_t>(p), false);
   for (const auto c : held_parameters(in.fitted)) {
@@ -290,6 +297,9 @@ void infer(const InferenceInput& in, Fit& out) {
       }
     } else if (any && !drift) {
       for (Eigen::Index i = off[k]; i < off[k + 1]; ++i) held[static_cast<std::size_t>(i)] = true;
+      released_user[k] = ((negligible && !duplicate && absorbed_msg[k].empty() &&
+                           (kind == GmDegeneracy::none || kind == GmDegeneracy::negligible)) ||
+                          kind == GmDegeneracy::random_constant || absorbed_into_wn[k]);
     }
     if (!absorbed_msg[k].empty()) {
       degenerate_msg += (degenerate_msg.empty() ? "" : "; ") + absorbed_msg[k];
@@ -493,9 +503,39 @@ void infer(const InferenceInput& in, Fit& out) {
   // Wald interval spanning more than two decades, means the sandwich intervals cannot be trusted;
   // the free parameters then get profile intervals, and those the data do not bound are named.
   if (in.opt.ci == Intervals::asymptotic && jt.ok && std::isfinite(jt.t_min)) {
-    const CriterionInput crit{jt.model, in.taus,   in.nu_hat,
-                              jt.omega, held_list, in.opt.max_iterations};
-    const auto removable = removable_components(crit, jt.t_min, in.opt.alpha);
+    // The checks use the criterion only on the levels whose equivalent degrees of freedom
+    // η_j = 2 ν_j(θ̂)² / V̂_jj are at least kCheckEdf (at least p + 1 levels). At fewer, ν̂_j is far
+    // from Gaussian (χ²₁: a draw a tenth of its mean has probability 0.25), and V̂ = V(θ̂), which
+    // scales with ν(θ̂)², follows a low draw down: one low draw at the last levels then moves the
+    // criterion's minimum to another valley and rejects the truth. Measured on 40 series each
+    // (T(θ₀) − min T > χ²_{p, 0.95}, 2 expected; the oracle V(θ₀) gave 2): WN + RW + GM at 2²⁰,
+    // 11 at all levels, 5 without the last three (η < 10), 2 without the last four; WN + RW + GM
+    // at 2¹⁷ (D) 9 and 2; WN + GM + RW at 2¹⁷ (A) 11 and 3.
+    const Eigen::VectorXd nu_fit = in.fitted.wavelet_variance(in.taus);
+    Eigen::Index Lc = L;
+    const Eigen::Index min_levels = std::min<Eigen::Index>(L, p + 1);
+    while (Lc > min_levels &&
+           !(2 * nu_fit(Lc - 1) * nu_fit(Lc - 1) >= kCheckEdf * V(Lc - 1, Lc - 1)))
+      --Lc;
+    const std::vector<double> taus_c(in.taus.begin(), in.taus.begin() + Lc);
+    const Eigen::VectorXd nu_hat_c = in.nu_hat.head(Lc);
+    double t_min = jt.t_min;
+    process::Model centre0(jt.model);
+    Eigen::MatrixXd omega_c = jt.omega;
+    if (Lc < L) {
+      omega_c = inverse_weights(V.topLeftCorner(Lc, Lc)).omega;
+      const double t_start =
+          weighted_objective(nu_hat_c, jt.model.wavelet_variance(taus_c), omega_c);
+      const auto res = optimise(centre0, taus_c, nu_hat_c, residual_matrix(omega_c),
+                                in.opt.max_iterations, held_list);
+      const double t_end =
+          res.usable ? weighted_objective(nu_hat_c, centre0.wavelet_variance(taus_c), omega_c)
+                     : t_start;
+      if (!(t_end <= t_start)) centre0 = jt.model;
+      t_min = std::min(t_start, t_end);
+    }
+    const CriterionInput crit{centre0, taus_c, nu_hat_c, omega_c, held_list, in.opt.max_iterations};
+    const auto removable = removable_components(crit, t_min, in.opt.alpha);
     std::vector<Eigen::Index> profiled;  // canonical, free, not a drift
     Eigen::VectorXd step_u = Eigen::VectorXd::Constant(p, kNaN);
     bool wide = false;
@@ -517,25 +557,85 @@ void infer(const InferenceInput& in, Fit& out) {
     // when identification is weak only the joint set keeps its level (Stock and Wright 2000); with
     // the 1-D cut the fits left ok covered the true β in 498 of 558 intervals and the RW in 43 of
     // 56 (identifiability Monte Carlo, R = 200; docs/validation.md).
-    const double cut1 = chi2_quantile(1 - in.opt.alpha, 1.0);
+    // Components held at ~0 are brought back in the restarts (explore_released); their
+    // parameters are then free, and count in the joint set's dimension.
+    std::vector<std::size_t> released;  // canonical components
+    std::size_t released_params = 0;
+    for (std::size_t u = 0; u < user.size(); ++u) {
+      if (!released_user[u]) continue;
+      released.push_back(cmap[u]);
+      released_params += user[u].size();
+    }
     const double cut_joint = chi2_quantile(
-        1 - in.opt.alpha, static_cast<double>(std::max<std::size_t>(profiled.size(), 1)));
+        1 - in.opt.alpha,
+        static_cast<double>(std::max<std::size_t>(profiled.size() + released_params, 1)));
     auto explored = explore_gm_scales(crit);
-    const std::size_t n_minima = explored.size();  // explored[0, n_minima): the restarts' minima
-    double t_cut = jt.t_min;
-    for (const auto& e : explored) t_cut = std::min(t_cut, e.t);
+    // explored[0, n_restart): the restarts' minima; [n_restart, n_minima): the points with a
+    // held component brought back (profile points in its variance, not minima).
+    const std::size_t n_restart = explored.size();
+    double t_explored = t_min;
+    for (const auto& e : explored) t_explored = std::min(t_explored, e.t);
+    for (auto& e : explore_released(crit, released, t_explored, cut_joint))
+      explored.push_back(std::move(e));
+    // The reference of the cuts: the lowest minimum of the fit's valley or of a restart. Not a
+    // point with a held component brought back: traced from the fit's valley, the profiles
+    // would then be cut short of their own minimum (the WN's coverage over all fits fell to
+    // 0.93 in the identifiability Monte Carlo, R = 200), and re-centred there the WN's interval
+    // followed a valley in which a slow GM takes the white noise's level.
+    const double t_cut = t_explored;
     bool other_minimum = false;
-    for (const auto& e : explored) {
-      if (!(e.t - t_cut <= cut_joint)) continue;
-      for (Eigen::Index i = 0; i < p; ++i) {
-        const auto c = pmap[static_cast<std::size_t>(i)];
+    // A held component present at a point inside the joint set, with a WV above one standard
+    // error of ν̂ at some fitted level: the data do not say it is ~0.
+    std::vector<bool> released_present(user.size(), false);
+    if (!released.empty()) {
+      const Eigen::VectorXd se = wv_standard_errors(in.wv, in.first, in.last);
+      for (const auto& e : explored) {
+        if (!(e.t - t_cut <= cut_joint)) continue;
+        process::Model m(crit.fitted);
+        m.set_values(e.theta);
+        const Eigen::MatrixXd cw = m.wavelet_variance_components(in.taus);
+        for (std::size_t u = 0; u < user.size(); ++u) {
+          const auto col = static_cast<Eigen::Index>(cmap[u]);
+          if (released_user[u] && se.size() == cw.rows() &&
+              (cw.col(col).array() > se.array()).any())
+            released_present[u] = true;
+        }
+      }
+    }
+    // Under weak identification a 1-D profile cut does not keep its level for the parameters
+    // of the split (a slow GM against the RW, two GMs); the projection of their joint set does
+    // (Stock and Wright 2000), with the strongly identified ones (the WN and QN, fixed by the
+    // first levels) profiled out: cut χ²_{p_w} for the p_w parameters of the other components
+    // (and of the held components brought back), χ²₁ for the WN and QN.
+    auto strong = [&](Eigen::Index c) {
+      Eigen::Index i = 0;
+      while (pmap[static_cast<std::size_t>(i)] != c) ++i;
+      std::size_t k = 0;
+      while (off[k + 1] <= i) ++k;
+      return user[k].code() == "WN" || user[k].code() == "QN";
+    };
+    double p_w = static_cast<double>(released_params);
+    for (const auto c : profiled) p_w += strong(c) ? 0.0 : 1.0;
+    std::vector<double> dof;  // per profiled parameter
+    for (const auto c : profiled) dof.push_back(strong(c) ? 1.0 : std::max(p_w, 1.0));
+    // A point with a held component brought back is a profile point in its variance: it counts
+    // when it lies inside a parameter's own cut (a restart's minimum: inside the joint set).
+    for (std::size_t x = 0; x < explored.size(); ++x) {
+      const auto& e = explored[x];
+      for (std::size_t q = 0; q < profiled.size(); ++q) {
+        const auto c = profiled[q];
+        const double cut_q = x < n_restart ? cut_joint : chi2_quantile(1 - in.opt.alpha, dof[q]);
+        if (!(e.t - t_cut <= cut_q)) continue;
+        Eigen::Index i = 0;
+        while (pmap[static_cast<std::size_t>(i)] != c) ++i;
         const auto& pe = out.parameters[static_cast<std::size_t>(i)];
-        if (std::find(profiled.begin(), profiled.end(), c) == profiled.end()) continue;
         if (!(e.theta(c) >= pe.ci_low && e.theta(c) <= pe.ci_high)) other_minimum = true;
       }
     }
     if ((!removable.empty() || wide || other_minimum) && !profiled.empty()) {
-      const auto prof = profile_intervals(crit, profiled, step_u, in.opt.alpha, t_cut, &explored);
+      double t_profile = t_cut;  // lowered where a profile finds a lower point
+      const auto prof =
+          profile_intervals(crit, profiled, step_u, in.opt.alpha, t_profile, &explored, dof);
       // A removable component is compatible with zero: its variances' intervals start at 0, and
       // its other parameters (β, φ) are then unconstrained, since with a zero variance any value
       // fits: the projection of the confidence set is the whole domain (a local profile from the
@@ -567,7 +667,8 @@ void infer(const InferenceInput& in, Fit& out) {
         // fits, against 0.94–0.95).
         for (std::size_t x = 0; x < explored.size(); ++x) {
           const auto& e = explored[x];
-          if (!(e.t - t_cut <= (x < n_minima ? cut_joint : cut1))) continue;
+          const double cut_p = chi2_quantile(1 - in.opt.alpha, dof[q]);
+          if (!(e.t - t_profile <= (x < n_restart ? cut_joint : cut_p))) continue;
           pe.ci_low = std::min(pe.ci_low, e.theta(profiled[q]));
           pe.ci_high = std::max(pe.ci_high, e.theta(profiled[q]));
         }
@@ -602,7 +703,36 @@ void infer(const InferenceInput& in, Fit& out) {
                        sci(pe.ci_high) + "]";
         }
       }
+      // A held component present inside the joint set keeps no interval (the points are a few
+      // of the set, not a bound) and is not identified; it is named, but on its own does not
+      // make the fit weakly identified: the other parameters' intervals already take it in.
+      std::string present;
+      for (std::size_t u = 0; u < user.size(); ++u) {
+        if (!released_present[u]) continue;
+        present += (present.empty() ? "" : ", ") + component_name(u);
+        for (Eigen::Index i = off[u]; i < off[u + 1]; ++i)
+          out.parameters[static_cast<std::size_t>(i)].identified = false;
+      }
       std::string why;
+      if (!present.empty()) {
+        char level[32];
+        std::snprintf(level, sizeof level, "%g", 100.0 * (1.0 - in.opt.alpha));
+        why = present + (present.find(',') == std::string::npos ? " is" : " are") +
+              " held at this optimum, but present at points inside the joint " + level +
+              " % confidence set";
+        // The advice to drop such a component would say more than the data do.
+        for (std::size_t u = 0; u < user.size(); ++u) {
+          if (!released_present[u]) continue;
+          const std::string drop =
+              component_name(u) + ": negligible at every fitted level (< 1e-6 of the WV); drop it";
+          const auto at = out.message.find(drop);
+          if (at != std::string::npos)
+            out.message.replace(at, drop.size(),
+                                component_name(u) +
+                                    ": negligible at this optimum (< 1e-6 of the WV at every "
+                                    "fitted level), but not ruled out");
+        }
+      }
       for (const auto& r : removable) {
         std::size_t u = 0;
         while (u < user.size() && cmap[u] != r.component) ++u;
@@ -630,6 +760,16 @@ void infer(const InferenceInput& in, Fit& out) {
         out.message += (out.message.empty() ? "" : "; ") + text;
       }
     }
+  }
+
+  // A parameter held with its component (a GM that behaves as a random constant: only σ²β is
+  // identified, its σ² is not) has no interval without being at a bound itself: it is not
+  // identified, and says so.
+  for (Eigen::Index i = 0; i < p; ++i) {
+    auto& pe = out.parameters[static_cast<std::size_t>(i)];
+    if (held[static_cast<std::size_t>(i)] && !pe.at_bound &&
+        !(std::isfinite(pe.ci_low) && std::isfinite(pe.ci_high)))
+      pe.identified = false;
   }
 
   // Engineering quantities: delta method (on the log scale when positive).

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string_view>
 #include <utility>
 
 #include "latent/core/distributions.hpp"
@@ -130,12 +132,195 @@ std::vector<Explored> explore_gm_scales(const CriterionInput& in) {
   return out;
 }
 
+std::vector<Explored> explore_released(const CriterionInput& in,
+                                       const std::vector<std::size_t>& components, double t_cut,
+                                       double cut) {
+  std::vector<Explored> out;
+  const Eigen::MatrixXd R = residual_matrix(in.omega);
+  const process::Model& m0 = in.fitted;
+  // The free GMs other than the released one: each is also restarted at every other level's
+  // scale (one at a time), since the valley in which both are present usually has the GM at
+  // another scale than the fit's (a slow GM that carried the RW is fast again beside it).
+  std::vector<std::size_t> gms;
+  for (std::size_t g = 0; g < m0.size(); ++g) {
+    if (m0[g].code() != "GM" || !m0[g].has_values()) continue;
+    const auto og = static_cast<Eigen::Index>(m0.parameter_offset(g));
+    if (std::find(in.held.begin(), in.held.end(), og) != in.held.end()) continue;
+    gms.push_back(g);
+  }
+  for (const std::size_t k : components) {
+    if (k >= m0.size() || !m0[k].has_values()) continue;
+    // Components whose WV is linear in their positive parameters other than a GM's β.
+    const std::string_view code = m0[k].code();
+    if (code != "WN" && code != "QN" && code != "RW" && code != "GM" && code != "AR1") continue;
+    const auto off = static_cast<Eigen::Index>(m0.parameter_offset(k));
+    const auto nk = static_cast<Eigen::Index>(m0[k].size());
+    const bool gm = code == "GM";
+    // A released GM's β up to the white-noise bound βΔt ≤ 0.5 (the fit's β of a GM absorbed
+    // into the WN is far beyond it: freed there, it would trade with the WN).
+    UpperBounds bounds = gm_beta_bounds(m0);
+    for (auto& b : bounds)
+      if (gm && b.first == off) b.second = std::log(0.5 * m0.rate_hz());
+    auto variance = [&](Eigen::Index i) {
+      return m0[k].domain(static_cast<std::size_t>(i)) == process::Domain::positive &&
+             !(gm && i == 0);
+    };
+    // Held: in.held without component k's parameters, with k's variances (the profile's values).
+    std::vector<Eigen::Index> free_held;
+    for (const auto i : in.held)
+      if (i < off || i >= off + nk) free_held.push_back(i);
+    for (Eigen::Index i = 0; i < nk; ++i)
+      if (variance(i)) free_held.push_back(off + i);
+    std::sort(free_held.begin(), free_held.end());
+    // Starting points of component k: (β index of the level, or none) × the variances' scale.
+    // The scale is a fraction 2^{-q} of the largest one at which k alone would fill ν̂ at some
+    // fitted level: for a RW (one variance) a 1-D profile with steps of a factor 2 down to 1e-6
+    // of that; for a GM a coarser one at each other level's β.
+    // Each (β) row ascending in the scale, up to 64 times that largest one (the coarsest
+    // levels' ν̂ have a few degrees of freedom: a draw a tenth of its mean is common), stopped
+    // once every start at a point lies outside the joint set by a margin.
+    struct Start {
+      double beta, scale;
+      bool row_start;
+    };
+    std::vector<Start> grid;
+    auto largest = [&](double beta) {
+      process::Model t(m0);
+      Eigen::VectorXd v = t[k].values();
+      if (gm) v(0) = beta;
+      for (Eigen::Index i = 0; i < nk; ++i)
+        if (variance(i)) v(i) = 1.0;
+      t[k].set_values(v);
+      double lo = kInf;
+      for (std::size_t j = 0; j < in.taus.size(); ++j) {
+        const double unit = t[k].wavelet_variance(in.taus[j]);
+        if (unit > 0 && std::isfinite(unit))
+          lo = std::min(lo, in.nu_hat(static_cast<Eigen::Index>(j)) / unit);
+      }
+      return lo;
+    };
+    if (gm) {
+      // Slow scales only (the upper two thirds of the levels, as fit() revives an absorbed GM):
+      // a fast one trades with the WN, the direction the white-noise rule already settled.
+      for (std::size_t j = in.taus.size() / 3; j < in.taus.size(); j += 2) {
+        const double beta = 2.0 * m0.rate_hz() / in.taus[j];
+        if (beta > 0.5 * m0.rate_hz()) continue;
+        const double top = largest(beta);
+        for (const int q : {12, 8, 5, 3, 1, -1, -3, -6})
+          grid.push_back({beta, top * std::ldexp(1.0, -q), q == 12});
+      }
+    } else {
+      const double top = largest(0.0);
+      for (int q = 20; q >= -6; --q) grid.push_back({0.0, top * std::ldexp(1.0, -q), q == 20});
+    }
+    // The point's values in the fit's order, with the GMs matched to the fit's by their β: the
+    // GM brought back may have taken over another GM's scale (then the two swap places), so
+    // that a parameter is compared with the same GM's at the fit (not by the order of φ).
+    auto aligned = [&](const process::Model& trial) {
+      Eigen::VectorXd v = trial.values();
+      if (!gm) return v;
+      for (const std::size_t g : gms) {
+        if (g == k) continue;
+        const auto og = static_cast<Eigen::Index>(m0.parameter_offset(g));
+        const double ref = std::log(m0[g].values()(0));
+        const double dk = std::abs(std::log(v(off)) - ref), dg = std::abs(std::log(v(og)) - ref);
+        if (dk < dg) {
+          for (Eigen::Index i = 0; i < 2; ++i) std::swap(v(off + i), v(og + i));
+        }
+      }
+      return v;
+    };
+    // One point of a row: k at (β, scale) with its variances held, the others re-optimised
+    // from where they are (or from `warm`, the best model at the row's last point inside the
+    // set) and with each other free GM restarted at every fourth level's scale. Returns whether
+    // a start ended inside the joint set (by a margin of 2), with the best model found.
+    auto point = [&](double beta, double scale, const process::Model* warm, process::Model& best) {
+      process::Model start(warm ? *warm : m0);
+      Eigen::VectorXd v = start[k].values();
+      if (gm) v(0) = beta;
+      for (Eigen::Index i = 0; i < nk; ++i)
+        if (variance(i)) v(i) = scale;
+      try {
+        start[k].set_values(v);
+      } catch (const std::exception&) {
+        return false;
+      }
+      // (g, i): GM g restarted at level i; g = m0.size(): every other GM where it is.
+      std::vector<std::pair<std::size_t, std::size_t>> starts{{m0.size(), 0}};
+      for (const std::size_t g : gms) {
+        if (g == k) continue;
+        for (std::size_t i = 0; i < in.taus.size(); i += 4) starts.emplace_back(g, i);
+      }
+      bool inside = false;
+      double t_best = kInf;
+      for (const auto& [g, i] : starts) {
+        process::Model trial(start);
+        if (g < m0.size()) {
+          Eigen::VectorXd w(2);
+          w(0) = 2.0 * m0.rate_hz() / in.taus[i];
+          w(1) = 0.1 * in.nu_hat(static_cast<Eigen::Index>(i));
+          trial[g].set_values(w);
+        }
+        const auto res =
+            optimise(trial, in.taus, in.nu_hat, R, in.max_iterations, free_held, bounds);
+        if (!res.usable) continue;
+        const double t = criterion(trial, in);
+        inside = inside || t - t_cut <= cut + 2.0;
+        out.push_back({aligned(trial), t});
+        if (t < t_best) {
+          t_best = t;
+          best = trial;
+        }
+      }
+      return inside;
+    };
+    for (std::size_t r = 0; r < grid.size();) {
+      std::size_t end = r + 1;
+      while (end < grid.size() && !grid[end].row_start) ++end;
+      // Ascending until a point lies outside, then three bisections of the log scale between
+      // the last point inside and it (the set's edge to a factor 2^{1/8} of the grid's step).
+      std::optional<process::Model> last_in;
+      double s_in = 0.0;
+      for (std::size_t q = r; q < end; ++q) {
+        const double sc = grid[q].scale;
+        if (!std::isfinite(sc) || !(sc > 0)) continue;
+        process::Model best(m0);
+        const process::Model* warm = last_in ? &*last_in : nullptr;
+        if (point(grid[q].beta, sc, warm, best)) {
+          last_in = best;
+          s_in = sc;
+          continue;
+        }
+        if (last_in) {
+          double lo = s_in, hi = sc;
+          for (int it = 0; it < 3; ++it) {
+            const double mid = std::sqrt(lo * hi);
+            process::Model b2(m0);
+            if (point(grid[q].beta, mid, &*last_in, b2)) {
+              last_in = b2;
+              lo = mid;
+            } else {
+              hi = mid;
+            }
+          }
+        }
+        break;
+      }
+      r = end;
+    }
+  }
+  return out;
+}
+
 std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
                                                const std::vector<Eigen::Index>& params,
                                                const Eigen::VectorXd& step_u, double alpha,
-                                               double& t_min, std::vector<Explored>* explored) {
+                                               double& t_min, std::vector<Explored>* explored,
+                                               const std::vector<double>& dof) {
   const Eigen::MatrixXd R = residual_matrix(in.omega);
-  const double cut = chi2_quantile(1 - alpha, 1.0);
+  auto cut_of = [&](std::size_t p) {
+    return chi2_quantile(1 - alpha, p < dof.size() ? dof[p] : 1.0);
+  };
   const Eigen::VectorXd u0 = in.fitted.to_unconstrained();
   const auto bounds = gm_beta_bounds(in.fitted);
   struct Point {
@@ -143,7 +328,9 @@ std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
   };
   // Curves first (t_min may still drop), crossings after.
   std::vector<std::pair<std::vector<Point>, std::vector<Point>>> curves;
-  for (const Eigen::Index c : params) {
+  for (std::size_t pi = 0; pi < params.size(); ++pi) {
+    const Eigen::Index c = params[pi];
+    const double cut = cut_of(pi);
     std::pair<std::vector<Point>, std::vector<Point>> curve;
     const auto fixed = with(in.held, c);
     for (const int side : {-1, 1}) {
@@ -184,6 +371,7 @@ std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
   std::vector<ProfileInterval> out(params.size());
   for (std::size_t p = 0; p < params.size(); ++p) {
     const Eigen::Index c = params[p];
+    const double cut = cut_of(p);
     const auto d = domain_of(in.fitted, c);
     for (const int side : {-1, 1}) {
       const auto& pts = side < 0 ? curves[p].first : curves[p].second;

@@ -64,6 +64,19 @@ struct Explored {
 // and profile cannot see it.
 std::vector<Explored> explore_gm_scales(const CriterionInput& in);
 
+// Minima of T with a component the fit holds at ~0 (negligible at every fitted level) brought
+// back: for each of `components` (canonical indices) and every other fitted level τ_j, the
+// component started with half of ν̂_j at τ_j (a GM also with its β at 2f/τ_j), the others where
+// they are, and everything free re-optimised with the component free. A slow GM fitted where
+// the RW is (or the reverse) leaves the other at ~0, and the criterion with it held cannot see
+// the valley in which both are present (issue 17: at N = 2²⁰ with WN + RW + GM, the GM fitted at
+// 13 times the true correlation time carried the RW and covered neither).
+// t_cut, cut: the criterion's minimum so far and the joint set's critical value (a row of the
+// scales stops once it has left the set).
+std::vector<Explored> explore_released(const CriterionInput& in,
+                                       const std::vector<std::size_t>& components, double t_cut,
+                                       double cut);
+
 struct ProfileInterval {
   double low = 0.0, high = 0.0;
   bool low_open = false;   // the criterion stayed below the cut to the edge of the search
@@ -72,11 +85,14 @@ struct ProfileInterval {
 
 // Profile intervals at 1 − alpha of the canonical parameters `params`; step_u: a scale for the
 // first step on the transformed scale (the Wald standard error there, or NaN). t_min is updated
-// when the profile finds a lower criterion than the one passed.
+// when the profile finds a lower criterion than the one passed. dof[p]: the degrees of freedom
+// of the cut χ²_{dof, 1−α} for params[p] (1 where absent: the usual profile interval; more for
+// the projection of a joint set, the weakly identified parameters of fit_inference.cpp).
 std::vector<ProfileInterval> profile_intervals(const CriterionInput& in,
                                                const std::vector<Eigen::Index>& params,
                                                const Eigen::VectorXd& step_u, double alpha,
                                                double& t_min,
-                                               std::vector<Explored>* explored = nullptr);
+                                               std::vector<Explored>* explored = nullptr,
+                                               const std::vector<double>& dof = {});
 
 }  // namespace latent::gmwm::detail

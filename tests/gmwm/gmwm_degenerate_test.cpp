@@ -365,3 +365,30 @@ TEST(GmwmIdentifiability, NegligibleGmIsNotCalledWhiteNoise) {
   EXPECT_EQ(f.message.find("absorbed into WN"), std::string::npos) << f.message;
   if (HasFailure()) dump(f);
 }
+
+// A component held at ~0 that the data allow to be present: WN + RW + GM at 2²⁰ (model C of the
+// identifiability Monte Carlo, its seed 19104). The fit puts the GM at 6 times the true correlation
+// time (β̂ = 0.0017 /s) with the RW at ~0; with the RW held there the Wald intervals of the GM,
+// β [6.9e-4, 4.2e-3] and σ²_gm [1.6e-5, 9.4e-5], excluded the truth (0.01, 1e-6), with status
+// at_bound (exit 4 under --strict: "usable intervals"). Brought back on a grid of variances, the RW
+// is present inside the joint set and moves the GM out of those intervals: the split is weakly
+// identified, the GM's parameters are not identified, the WN keeps its interval, and the RW is no
+// longer advised away.
+TEST(GmwmIdentifiability, HeldRandomWalkThatTheDataAllowMakesTheSplitWeak) {
+  Model truth = Model::parse("WN(sigma2=1e-4)+RW(gamma2=1e-9)+GM(beta=0.01,sigma2_gm=1e-6)");
+  truth.set_rate_hz(100.0);  // as the Monte Carlo: GM β in 1/s at 100 Hz
+  std::vector<double> x(std::size_t{1} << 20);
+  truth.simulate(19104, x);
+  const auto f = latent::gmwm::fit(x, Model::parse("WN+RW+GM"), Options{}, 100.0);
+  EXPECT_EQ(f.status, Status::weakly_identified) << f.message;
+  EXPECT_TRUE(param(f, "RW.gamma2").at_bound);
+  EXPECT_FALSE(param(f, "RW.gamma2").identified);
+  EXPECT_FALSE(param(f, "GM.beta").identified);
+  EXPECT_FALSE(param(f, "GM.sigma2_gm").identified);
+  EXPECT_EQ(f.message.find("RW: negligible at every fitted level (< 1e-6 of the WV); drop it"),
+            std::string::npos)
+      << f.message;
+  EXPECT_NE(f.message.find("not ruled out"), std::string::npos) << f.message;
+  expect_white_noise(f, 1e-4, 0.01);
+  if (HasFailure()) dump(f);
+}

@@ -185,9 +185,13 @@ TEST(GmwmFit, IntervalsOfBoundedQuantitiesStayInTheirDomain) {
   };
   const Case cases[] = {
       {"WN(sigma2=1)+AR1(phi=0.999,sigma2=1e-3)", "WN+AR1", 1.0, 71},
-      // β = 2e-4 /s at 1 Hz: φ = e^{−2e-4} ≈ 0.9998, T_c = 5000 samples (20 in the series). The
-      // log-scale delta interval of φ gave [0.999728, 1.00004] here before the fix.
-      {"WN(sigma2=1)+GM(beta=0.0002,sigma2_gm=0.1)", "WN+GM", 1.0, 1},
+      // β = 2e-4 /s at 1 Hz: φ = e^{−2e-4} ≈ 0.9998, T_c = 5000 samples (200 in the series). The
+      // log-scale delta interval of φ gave [0.999728, 1.00004] here at 1e5 samples before the
+      // fix. At 1e5 (20 correlation times) the GM's WV peak lies at the last levels, which have
+      // fewer than 10 degrees of freedom and which the weak-identification check leaves out: β
+      // is then weakly identified, with the whole domain as interval, which this test is not
+      // about.
+      {"WN(sigma2=1)+GM(beta=0.0002,sigma2_gm=0.1)", "WN+GM", 1.0, 1, 1000000},
       // 200 correlation times of the slow GM: at 1e5 samples (20) the split between the two GMs
       // is weakly identified (another minimum inside the joint confidence set), and the slow β's
       // interval is then the whole domain, which this test is not about.

@@ -14,7 +14,8 @@
 //
 // Labelling of two GMs (src/gmwm/canonical.hpp, docs/gmwm.md): the k-th GM of the fitted text
 // receives the k-th smallest φ = e^{−β/f}, i.e. GM[1] is the one with the LARGEST β. Fitted GM[k]
-// is compared with the true GM of the k-th largest β.
+// is compared with the true GM of the k-th largest β, except in a fit that holds one GM at a
+// bound: its live GM is compared with the true GM nearest in ln β (truth_for_fit below).
 //
 // Assertions (all bounds computed from the actual counts, so they hold at any R):
 //  1. No fit ends Status::not_converged or Status::numerical_failure (not statistical: zero).
@@ -26,17 +27,22 @@
 //     covering) is Binomial(n_kind, 0.95). A kind with fewer than kMinOk = 20 such intervals is
 //     skipped (printed as "skipped"). In B and E each ok fit contributes two GM β (and two GM σ²)
 //     intervals; their within-fit dependence is ignored (they sit at different scales).
-//  Checks 2 and 3 are exact two-sided binomial tests (no normal approximation) at α' = 0.01/5
-//  each (Bonferroni over 5 checks: 1 % family-wise false-alarm rate), α'/2 per tail: a count k of
+//  4. The same over the fits with Status::weakly_identified, for the parameters they report as
+//     identified (identified == true and not at a bound): the intervals such a fit gives to use.
+//  Reported, not asserted: 5. the same over at_bound fits (parameters not at a bound). Its GM σ²_gm
+//     coverage is 0.65 at R = 200 (docs/validation.md): issue 17 is open for it.
+//  Checks 2–4 are exact two-sided binomial tests (no normal approximation) at α' = 0.01/9
+//  each (Bonferroni over 9 checks: 1 % family-wise false-alarm rate), α'/2 per tail: a count k of
 //  n is accepted unless P(X ≤ k) < α'/2 or P(X ≥ k) < α'/2, X ~ Binomial(n, 0.95). At the CI size
-//  (n = 200 WN intervals) the band is 179..198 (coverage [0.895, 0.99]): over-covering (too wide,
-//  e.g. conservative profile) intervals are rejected too, at 199 or 200 of 200. The
+//  (n = 200 WN intervals) the band is 179..198: over-covering (too wide, e.g. conservative
+//  profile) intervals are rejected too, at 199 or 200 of 200. The
 //  asymptotic intervals are only asymptotically at 95 %: a rejection means the finite-N coverage
 //  is off by more than the Monte Carlo error at this n (false alarm ≤ 1 % family-wise).
 //  Reported, not asserted, per (model, N): status counts, median |σ̂²_WN/σ²_WN − 1|, coverage of
 //  each parameter over ok fits, over weakly_identified fits (only parameters with
-//  identified == true) and over at_bound fits, and how many parameter estimates were flagged not
-//  identified.
+//  identified == true, not at a bound) and over at_bound fits (parameters not at a bound), and how
+//  many parameter estimates were flagged not identified. A held parameter has no interval and
+//  makes no claim: it is not counted in checks 3–5 (the NaN column counts it).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,7 +68,7 @@ using latent::process::Model;
 
 constexpr int kR = 20;                             // CI replicates per (model, N)
 constexpr int kMinOk = 20;                         // check 3 skips a kind with fewer ok intervals
-constexpr int kChecks = 5;                         // checks 2 (1) and 3 (4 kinds)
+constexpr int kChecks = 9;                         // checks 2 (1), 3 and 4 (4 kinds each)
 constexpr double kAlphaTail = 0.01 / kChecks / 2;  // α'/2
 constexpr double kRate = 100.0;
 constexpr std::int64_t kNs[] = {std::int64_t{1} << 17, std::int64_t{1} << 20};
@@ -150,6 +156,16 @@ std::map<std::string, double> truth_by_fitted_name(const Case& c) {
   return other;
 }
 
+struct Replicate;
+
+// The truth of one fit. With two GMs, the fitted GMs whose β is not at a bound are matched to the
+// true GMs by the assignment that minimises Σ (ln β̂ − ln β)² over them (label switching: a fit
+// that holds one GM at a bound and fits the other at the true GM[1]'s scale has its live GM
+// labelled GM[2] by the canonical order). With every β free this is the canonical matching
+// (the sorted assignment minimises a convex cost in one dimension), so it only changes fits with
+// a held GM.
+std::map<std::string, double> truth_for_fit(const Case& c, const Replicate& rep);
+
 struct Replicate {
   Status status = Status::ok;
   std::vector<std::string> names;
@@ -157,6 +173,36 @@ struct Replicate {
   std::vector<char> identified, at_bound;
   double seconds = 0;
 };
+
+std::map<std::string, double> truth_for_fit(const Case& c, const Replicate& rep) {
+  auto truth = truth_by_fitted_name(c);
+  std::vector<std::size_t> beta_of;  // index in rep of GM[k].beta, k = 1, 2, ...
+  for (int k = 1;; ++k) {
+    const std::string n = "GM[" + std::to_string(k) + "].beta";
+    const auto it = std::find(rep.names.begin(), rep.names.end(), n);
+    if (it == rep.names.end()) break;
+    beta_of.push_back(std::size_t(it - rep.names.begin()));
+  }
+  if (beta_of.size() != 2) return truth;
+  auto cost = [&](bool swap) {
+    double s = 0;
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (rep.at_bound[beta_of[k]]) continue;
+      const std::size_t t = swap ? 1 - k : k;
+      const double d = std::log(rep.value[beta_of[k]]) -
+                       std::log(truth.at("GM[" + std::to_string(t + 1) + "].beta"));
+      s += d * d;
+    }
+    return s;
+  };
+  if (cost(true) < cost(false)) {
+    for (const char* q : {"beta", "sigma2_gm"}) {
+      const std::string a = std::string("GM[1].") + q, b = std::string("GM[2].") + q;
+      std::swap(truth.at(a), truth.at(b));
+    }
+  }
+  return truth;
+}
 
 double log_binom_pmf(int k, int n, double p) {
   return std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) + k * std::log(p) +
@@ -227,6 +273,10 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
   // Pooled counts for the assertions.
   int wn_all_n = 0, wn_all_cov = 0;
   int kind_n[kKinds] = {}, kind_cov[kKinds] = {};
+  // The same over weakly_identified fits (parameters reported identified and not at a bound)
+  // and over at_bound fits (parameters not at a bound): the intervals those fits report.
+  int wi_kind_n[kKinds] = {}, wi_kind_cov[kKinds] = {};
+  int ab_kind_n[kKinds] = {}, ab_kind_cov[kKinds] = {};
   int bad_status = 0;
   std::ostringstream bad;
   double fit_seconds = 0;
@@ -242,7 +292,7 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
       << "|---|---|---|---|---|---|---|---|---|\n";
 
   for (int c = 0; c < kCaseCount; ++c) {
-    const auto truth = truth_by_fitted_name(kCases[c]);
+    const auto truth = truth_by_fitted_name(kCases[c]);  // the table's "truth" column
     for (int ni = 0; ni < 2; ++ni) {
       std::map<Status, int> st;
       std::vector<double> wn_rel;
@@ -261,8 +311,9 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
           bad << " " << kCases[c].label << "/N=" << kNs[ni] << "/seed=" << seed_of(c, ni, r) << ":"
               << latent::to_string(rep.status);
         }
+        const auto rep_truth = truth_for_fit(kCases[c], rep);
         for (std::size_t i = 0; i < rep.names.size(); ++i) {
-          const double tv = truth.at(rep.names[i]);
+          const double tv = rep_truth.at(rep.names[i]);
           const bool covered = rep.lo[i] <= tv && tv <= rep.hi[i];  // NaN: false
           const int kind = kind_of(parse_name(rep.names[i]));
           if (!(std::isfinite(rep.lo[i]) && std::isfinite(rep.hi[i]))) ++nan_count[i];
@@ -272,21 +323,27 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
             wn_all_cov += covered;
             wn_rel.push_back(std::abs(rep.value[i] / tv - 1));
           }
-          if (rep.status == Status::ok && !covered && std::getenv("LATENT_IDENT_MC_VERBOSE")) {
-            std::cout << "ok miss " << kCases[c].label << " N=" << kNs[ni]
-                      << " seed=" << seed_of(c, ni, r) << " " << rep.names[i] << " truth " << tv
-                      << " est " << rep.value[i] << " [" << rep.lo[i] << ", " << rep.hi[i] << "]\n";
+          const bool counted = rep.status == Status::ok ||
+                               (rep.status != Status::ok && rep.identified[i] && !rep.at_bound[i]);
+          if (counted && !covered && std::getenv("LATENT_IDENT_MC_VERBOSE")) {
+            std::cout << latent::to_string(rep.status) << " miss " << kCases[c].label
+                      << " N=" << kNs[ni] << " seed=" << seed_of(c, ni, r) << " " << rep.names[i]
+                      << " truth " << tv << " est " << rep.value[i] << " [" << rep.lo[i] << ", "
+                      << rep.hi[i] << "]\n";
           }
           if (rep.status == Status::ok) {
             ++ok_n[i];
             ok_cov[i] += covered;
             if (kind >= 0) ++kind_n[kind], kind_cov[kind] += covered;
-          } else if (rep.status == Status::weakly_identified && rep.identified[i]) {
+          } else if (rep.status == Status::weakly_identified && rep.identified[i] &&
+                     !rep.at_bound[i]) {
             ++wi_n[i];
             wi_cov[i] += covered;
-          } else if (rep.status == Status::at_bound) {
+            if (kind >= 0) ++wi_kind_n[kind], wi_kind_cov[kind] += covered;
+          } else if (rep.status == Status::at_bound && !rep.at_bound[i]) {
             ++ab_n[i];
             ab_cov[i] += covered;
+            if (kind >= 0) ++ab_kind_n[kind], ab_kind_cov[kind] += covered;
           }
         }
       }
@@ -326,18 +383,24 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
   md << "| 2. WN σ², all fits | " << wn_all_n << " | " << frac(wn_all_cov, wn_all_n) << " | " << wlo
      << ".." << whi << " | " << (wn_pass ? "pass" : "FAIL") << " |\n";
   bool kind_pass[kKinds];
-  for (int k = 0; k < kKinds; ++k) {
-    kind_pass[k] = true;
-    md << "| 3. " << kKindNames[k] << ", ok fits | " << kind_n[k] << " | "
-       << frac(kind_cov[k], kind_n[k]) << " | ";
-    if (kind_n[k] < kMinOk) {
-      md << "– | skipped (< " << kMinOk << " ok intervals) |\n";
-      continue;
+  auto check = [&](const char* label, const char* group, const int* n, const int* cov, bool* pass) {
+    for (int k = 0; k < kKinds; ++k) {
+      pass[k] = true;
+      md << "| " << label << " " << kKindNames[k] << ", " << group << " | " << n[k] << " | "
+         << frac(cov[k], n[k]) << " | ";
+      if (n[k] < kMinOk) {
+        md << "– | skipped (< " << kMinOk << " intervals) |\n";
+        continue;
+      }
+      const auto [lo, hi] = binomial_band(n[k]);
+      pass[k] = cov[k] >= lo && cov[k] <= hi;
+      md << lo << ".." << hi << " | " << (pass[k] ? "pass" : "FAIL") << " |\n";
     }
-    const auto [lo, hi] = binomial_band(kind_n[k]);
-    kind_pass[k] = kind_cov[k] >= lo && kind_cov[k] <= hi;
-    md << lo << ".." << hi << " | " << (kind_pass[k] ? "pass" : "FAIL") << " |\n";
-  }
+  };
+  check("3.", "ok fits", kind_n, kind_cov, kind_pass);
+  bool wi_pass[kKinds], ab_pass[kKinds];
+  check("4.", "weakly_identified fits, identified", wi_kind_n, wi_kind_cov, wi_pass);
+  check("5.", "at_bound fits, not at a bound (reported)", ab_kind_n, ab_kind_cov, ab_pass);
   md << "\n1. fits not_converged / numerical_failure: " << bad_status << bad.str() << "\n";
 
   std::cout << md.str();
@@ -350,6 +413,10 @@ TEST(GmwmIdentifiabilityMonteCarlo, CoverageOfOkFitsAndNoSilentFailures) {
     EXPECT_TRUE(kind_pass[k]) << kKindNames[k] << " coverage over ok fits " << kind_cov[k] << "/"
                               << kind_n[k] << ", band " << binomial_band(kind_n[k]).first << ".."
                               << binomial_band(kind_n[k]).second;
+    EXPECT_TRUE(wi_pass[k]) << kKindNames[k] << " coverage over weakly_identified fits "
+                            << wi_kind_cov[k] << "/" << wi_kind_n[k] << ", band "
+                            << binomial_band(wi_kind_n[k]).first << ".."
+                            << binomial_band(wi_kind_n[k]).second;
   }
 }
 
