@@ -138,7 +138,7 @@ std::vector<Explored> explore_released(const CriterionInput& in,
   std::vector<Explored> out;
   const Eigen::MatrixXd R = residual_matrix(in.omega);
   const process::Model& m0 = in.fitted;
-  // The free GMs other than the released one: each is also restarted at every other level's
+  // The free GMs other than the released one: each is also restarted at every fourth level's
   // scale (one at a time), since the valley in which both are present usually has the GM at
   // another scale than the fit's (a slow GM that carried the RW is fast again beside it).
   std::vector<std::size_t> gms;

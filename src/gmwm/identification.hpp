@@ -64,15 +64,17 @@ struct Explored {
 // and profile cannot see it.
 std::vector<Explored> explore_gm_scales(const CriterionInput& in);
 
-// Minima of T with a component the fit holds at ~0 (negligible at every fitted level) brought
-// back: for each of `components` (canonical indices) and every other fitted level τ_j, the
-// component started with half of ν̂_j at τ_j (a GM also with its β at 2f/τ_j), the others where
-// they are, and everything free re-optimised with the component free. A slow GM fitted where
-// the RW is (or the reverse) leaves the other at ~0, and the criterion with it held cannot see
-// the valley in which both are present (issue 17: at N = 2²⁰ with WN + RW + GM, the GM fitted at
-// 13 times the true correlation time carried the RW and covered neither).
+// Points of T with a component the fit holds at ~0 (negligible, absorbed into the WN, a random
+// constant) brought back: for each of `components` (canonical indices) its variances are held at
+// the values of a grid (see the definition), a GM's β started at a slow level's scale, and the
+// others re-optimised from where they are and with each other free GM restarted. These are
+// profile points in the component's variance, not minima. A slow GM fitted where the RW is (or
+// the reverse) leaves the other at ~0, and the criterion with it held cannot see the valley in
+// which both are present (issue 17: at N = 2²⁰ with WN + RW + GM, the GM fitted at 6 times the
+// true correlation time carried the RW, and the fit's intervals excluded the truth).
+// Values are in the fit's order, with the GMs matched to the fit's by β.
 // t_cut, cut: the criterion's minimum so far and the joint set's critical value (a row of the
-// scales stops once it has left the set).
+// grid stops once it has left the set).
 std::vector<Explored> explore_released(const CriterionInput& in,
                                        const std::vector<std::size_t>& components, double t_cut,
                                        double cut);
