@@ -233,8 +233,9 @@ void infer(const InferenceInput& in, Fit& out) {
                         ", whose interval is that of the sum)";
     }
   }
-  // Components held at ~0 because negligible at every fitted level (user indices): the
-  // weak-identification check below brings them back (explore_released).
+  // Components held at ~0 (negligible at every fitted level, absorbed into the WN, a random
+  // constant; user indices): the weak-identification check below brings them back
+  // (explore_released).
   std::vector<bool> released_user(user.size(), false);
   // Parameters held by the fit (absorbed or white-noise GMs, degeneracy.hpp), user indices.
   std::vector<bool> fit_held(static_cast<std::size_t>(p), false);
@@ -517,24 +518,22 @@ void infer(const InferenceInput& in, Fit& out) {
     while (Lc > min_levels &&
            !(2 * nu_fit(Lc - 1) * nu_fit(Lc - 1) >= kCheckEdf * V(Lc - 1, Lc - 1)))
       --Lc;
-    const std::vector<double> taus_c(in.taus.begin(), in.taus.begin() + Lc);
-    const Eigen::VectorXd nu_hat_c = in.nu_hat.head(Lc);
-    double t_min = jt.t_min;
-    process::Model centre0(jt.model);
-    Eigen::MatrixXd omega_c = jt.omega;
+    // The J-test's minimum on the kept levels (all levels: jt itself).
+    std::vector<double> taus_c(in.taus.begin(), in.taus.begin() + Lc);
+    Eigen::VectorXd nu_hat_c = in.nu_hat.head(Lc);
+    JTestMinimum jc = jt;
     if (Lc < L) {
-      omega_c = inverse_weights(V.topLeftCorner(Lc, Lc)).omega;
-      const double t_start =
-          weighted_objective(nu_hat_c, jt.model.wavelet_variance(taus_c), omega_c);
-      const auto res = optimise(centre0, taus_c, nu_hat_c, residual_matrix(omega_c),
-                                in.opt.max_iterations, held_list);
-      const double t_end =
-          res.usable ? weighted_objective(nu_hat_c, centre0.wavelet_variance(taus_c), omega_c)
-                     : t_start;
-      if (!(t_end <= t_start)) centre0 = jt.model;
-      t_min = std::min(t_start, t_end);
+      jc = j_test_minimum(jt.model, taus_c, nu_hat_c, V.topLeftCorner(Lc, Lc), held_list,
+                          in.opt.max_iterations);
+      if (!jc.ok || !std::isfinite(jc.t_min)) {
+        jc = jt;
+        taus_c.assign(in.taus.begin(), in.taus.end());
+        nu_hat_c = in.nu_hat;
+      }
     }
-    const CriterionInput crit{centre0, taus_c, nu_hat_c, omega_c, held_list, in.opt.max_iterations};
+    const double t_min = jc.t_min;
+    const CriterionInput crit{jc.model, taus_c,    nu_hat_c,
+                              jc.omega, held_list, in.opt.max_iterations};
     const auto removable = removable_components(crit, t_min, in.opt.alpha);
     std::vector<Eigen::Index> profiled;  // canonical, free, not a drift
     Eigen::VectorXd step_u = Eigen::VectorXd::Constant(p, kNaN);
